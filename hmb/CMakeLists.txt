@@ -3,7 +3,7 @@
 # its own CMakeLists.txt; the folder is the namespace (hmb/grid -> hmb::grid).
 add_library(hmb STATIC)
 add_library(hmb::hmb ALIAS hmb)
-target_link_libraries(hmb PUBLIC MPI::MPI_CXX Eigen3::Eigen hfm PRIVATE skdi_warnings)
+target_link_libraries(hmb PUBLIC common MPI::MPI_CXX Eigen3::Eigen PRIVATE skdi_warnings)
 target_include_directories(hmb PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

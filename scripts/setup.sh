@@ -7,7 +7,8 @@ repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${SKDI_BUILD_DIR:-$repo_root/build}"
 
 packages=(build-essential cmake libeigen3-dev libzmq3-dev cppzmq-dev libprotobuf-dev
-          protobuf-compiler libopenmpi-dev openmpi-bin catch2 gnuplot-nox)
+          protobuf-compiler libopenmpi-dev openmpi-bin catch2 gnuplot-nox
+          libtomlplusplus-dev nlohmann-json3-dev libcli11-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

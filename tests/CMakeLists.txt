@@ -7,6 +7,14 @@ target_include_directories(skdi_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Where tests find the project's data (aerofoil tables, aircraft files).
 set(SKDI_SOURCE_DIR_DEFINE SKDI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The ground-floor library: tests/common/*_test.cc -> common_test.
+file(GLOB common_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*_test.cc)
+add_executable(common_test ${common_test_sources})
+target_link_libraries(common_test PRIVATE common skdi_test_main skdi_warnings)
+target_compile_definitions(common_test PRIVATE ${SKDI_SOURCE_DIR_DEFINE})
+catch_discover_tests(common_test TEST_PREFIX "common: "
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # One test executable per libhfm module folder: tests/hfm/<module>/*_test.cc -> hfm_<module>_test.
 # Globbing keeps each module's tests self-contained; CONFIGURE_DEPENDS picks up new files.
 file(GLOB hfm_test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/hfm/*)

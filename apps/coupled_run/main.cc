@@ -33,7 +33,7 @@
 
 #include "coupling/remote_loads_source.h"
 #include "hfm/core/frames.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/sim/integrator.h"
 #include "hfm/sim/residual_cancellation.h"
 #include "hfm/sim/simulation.h"
@@ -75,7 +75,7 @@ class ServerProcess {
     posix_spawnattr_destroy(&attr);
     ::close(out[1]);
     fd_ = out[0];
-    if (rc != 0) throw hfm::InputError("coupled_run: cannot start server '" + argv[0] + "': " + std::strerror(rc));
+    if (rc != 0) throw common::InputError("coupled_run: cannot start server '" + argv[0] + "': " + std::strerror(rc));
     std::fprintf(stderr, "coupled_run: server pid %d: %s\n", static_cast<int>(pid_), argv[0].c_str());
   }
   ~ServerProcess() { Stop(5.0); if (fd_ >= 0) ::close(fd_); }
@@ -101,7 +101,7 @@ class ServerProcess {
       if (n <= 0) break;
       buf.append(tmp, static_cast<size_t>(n));
     }
-    throw hfm::InputError("coupled_run: the server did not report 'LISTENING <endpoint>' within " +
+    throw common::InputError("coupled_run: the server did not report 'LISTENING <endpoint>' within " +
                           std::to_string(timeout_s) + " s; see its messages above");
   }
   /// Waits for the server to exit; SIGTERM then SIGKILL its process group after timeout_s.
@@ -147,12 +147,12 @@ void WriteCheckpoint(const std::string& path, const ClientCheckpoint& c) {
   f << "\nhas_previous " << (c.memory.has_previous ? 1 : 0) << "\nprevious_xDt " << c.memory.previous_xDt.size();
   for (int i = 0; i < c.memory.previous_xDt.size(); ++i) f << " " << Hex(c.memory.previous_xDt[i]);
   f << "\n";
-  if (!f) throw hfm::InputError("coupled_run: cannot write checkpoint '" + path + "'");
+  if (!f) throw common::InputError("coupled_run: cannot write checkpoint '" + path + "'");
 }
 
 ClientCheckpoint ReadCheckpoint(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw hfm::InputError("coupled_run: no checkpoint '" + path + "'; use the --out/--checkpoint-tag of the first run");
+  if (!f) throw common::InputError("coupled_run: no checkpoint '" + path + "'; use the --out/--checkpoint-tag of the first run");
   ClientCheckpoint c;
   std::string header, key, v;
   std::getline(f, header);
@@ -164,7 +164,7 @@ ClientCheckpoint ReadCheckpoint(const std::string& path) {
   c.memory.has_previous = has != 0;
   c.memory.previous_xDt.resize(n);
   for (int i = 0; i < n; ++i) { f >> v; c.memory.previous_xDt[i] = std::strtod(v.c_str(), nullptr); }
-  if (!f) throw hfm::InputError("coupled_run: checkpoint '" + path + "' is truncated or malformed");
+  if (!f) throw common::InputError("coupled_run: checkpoint '" + path + "' is truncated or malformed");
   return c;
 }
 
@@ -175,11 +175,11 @@ int Run(const std::map<std::string, std::string>& args) {
   };
   const std::string aircraft = get("--aircraft", "");
   const std::string out_dir = get("--out", "");
-  if (aircraft.empty() || out_dir.empty()) throw hfm::InputError("coupled_run: --aircraft FILE and --out DIR are required");
+  if (aircraft.empty() || out_dir.empty()) throw common::InputError("coupled_run: --aircraft FILE and --out DIR are required");
   const bool standalone = args.count("--standalone") != 0;
   const auto heli = hfm::vehicle::Helicopter::FromFile(aircraft);
   const hfm::vehicle::Environment env;
-  const double azimuth_step = hfm::DegToRad(std::stod(get("--azimuth-step-deg", "1")));
+  const auto azimuth_step = hfm::sim::AzimuthStep::FromDegrees(std::stod(get("--azimuth-step-deg", "1")));
   const double dt = hfm::sim::CalcTimeStep(heli, azimuth_step);
   const int64_t steps = std::stoll(get("--steps", "360"));
   const double speed = std::stod(get("--speed-mps", "10"));
@@ -228,7 +228,7 @@ int Run(const std::map<std::string, std::string>& args) {
   // CSV: one complete row per step, flushed.
   const std::string csv_path = out_dir + "/trajectory" + (restart.empty() ? "" : "_restart") + ".csv";
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
-  if (!csv) throw hfm::InputError("coupled_run: cannot write '" + csv_path + "'");
+  if (!csv) throw common::InputError("coupled_run: cannot write '" + csv_path + "'");
   std::fprintf(csv, "step,t_s");
   for (const auto& e : heli.state_layout().entries()) std::fprintf(csv, ",%s_%s", e.name.c_str(), e.unit.c_str());
   std::fprintf(csv, "\n");
@@ -239,7 +239,7 @@ int Run(const std::map<std::string, std::string>& args) {
   std::unique_ptr<hfm::sim::ResidualCancellingLoadsSource> cancelling;
   if (hold_revolutions > 0) {
     if (!restart.empty() || !get("--checkpoint-tag", "").empty())
-      throw hfm::InputError("coupled_run: --hold-revolutions applies to a fresh start without "
+      throw common::InputError("coupled_run: --hold-revolutions applies to a fresh start without "
                             "checkpoints (the cancelled residual is not part of a checkpoint); "
                             "drop --restart-from/--checkpoint-tag or the hold");
     hfm::sim::SimulationConfig hold_cfg;
@@ -289,7 +289,7 @@ int Run(const std::map<std::string, std::string>& args) {
   if (remote) {
     remote->Shutdown();
     const auto rc = server->Stop(10.0);
-    if (rc != 0) throw hfm::InputError("coupled_run: the server exited with code " + std::to_string(rc.value_or(-1)));
+    if (rc != 0) throw common::InputError("coupled_run: the server exited with code " + std::to_string(rc.value_or(-1)));
   }
   std::printf("coupled_run: %lld steps (dt %.6g s) %s in %.3f s wall (%.1f us/step); trajectory %s\n",
               static_cast<long long>(steps), dt, standalone ? "standalone" : "coupled", wall, 1e6 * wall / std::max<int64_t>(steps, 1),
@@ -314,12 +314,12 @@ int main(int argc, char** argv) {
           "--np", "--endpoint", "--checkpoint-tag", "--restart-from", "--step-deadline-s",
           "--heartbeat-timeout-s", "--hold-revolutions"};
       if (k.rfind("--", 0) == 0 && std::find(known.begin(), known.end(), k) == known.end())
-        throw hfm::InputError("coupled_run: unknown option '" + k + "'; known options: --standalone, "
+        throw common::InputError("coupled_run: unknown option '" + k + "'; known options: --standalone, "
                               "--aircraft, --out, --steps, --speed-mps, --azimuth-step-deg, --server, --np, "
                               "--endpoint, --checkpoint-tag, --restart-from, --step-deadline-s, "
                               "--heartbeat-timeout-s, --hold-revolutions");
       if (k.rfind("--", 0) != 0 || i + 1 >= argc)
-        throw hfm::InputError("coupled_run: bad argument '" + k + "'; usage: coupled_run --aircraft FILE --out DIR "
+        throw common::InputError("coupled_run: bad argument '" + k + "'; usage: coupled_run --aircraft FILE --out DIR "
                               "[--steps N] [--speed-mps V] [--standalone] [--server PATH] [--np N] [--endpoint E] "
                               "[--checkpoint-tag T] [--restart-from T]");
       args[k] = argv[++i];

@@ -10,11 +10,11 @@
 #include "hfm/control/ads33.h"
 #include "hfm/control/autopilot.h"
 #include "hfm/control/lqr.h"
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
-#include "hfm/io/config_file.h"
-#include "hfm/io/csv_writer.h"
-#include "hfm/io/plot.h"
+#include "common/error.h"
+#include "common/units.h"
+#include "common/config_file.h"
+#include "common/csv_writer.h"
+#include "common/plot.h"
 #include "hfm/linear/linearize.h"
 #include "hfm/sim/simulation.h"
 #include "progress.h"
@@ -38,27 +38,27 @@ AutopilotSettings DefaultSettings() {
   s.r_diagonal = Eigen::VectorXd::Constant(4, 400.0);
   s.pi.K_P.setZero();
   s.pi.K_I << -0.002, 0.002, 0.002, -0.01;
-  s.control_authority = DegToRad(10.0);
+  s.control_authority = common::DegToRad(10.0);
   return s;
 }
 
 AutopilotSettings ReadSettings(const std::string& path, int num_states, int num_controls) {
-  const io::ConfigDocument doc = io::ConfigDocument::ParseFile(path);
+  const common::ConfigDocument doc = common::ConfigDocument::ParseFile(path);
   AutopilotSettings s = DefaultSettings();
-  const io::ConfigSection& lqr = doc.Section("lqr");
+  const common::ConfigSection& lqr = doc.Section("lqr");
   const auto to_vector = [](const std::vector<double>& v) {
     return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
   };
   s.q_diagonal = to_vector(lqr.GetDoubleList("q_diagonal", static_cast<size_t>(num_states),
-                                             io::Range::NonNegative()));
+                                             common::Range::NonNegative()));
   s.r_diagonal = to_vector(lqr.GetDoubleList("r_diagonal", static_cast<size_t>(num_controls),
-                                             io::Range::Positive()));
+                                             common::Range::Positive()));
   if (doc.HasSection("pi")) {
-    const io::ConfigSection& pi = doc.Section("pi");
+    const common::ConfigSection& pi = doc.Section("pi");
     s.pi.K_P = to_vector(pi.GetDoubleList("k_p", 4));
     s.pi.K_I = to_vector(pi.GetDoubleList("k_i", 4));
     s.control_authority =
-        DegToRad(pi.GetDouble("control_authority_deg", io::Range::OpenClosed(0.0, 45.0)));
+        common::DegToRad(pi.GetDouble("control_authority_deg", common::Range::OpenClosed(0.0, 45.0)));
   }
   doc.CheckAllConsumed();
   return s;
@@ -72,12 +72,12 @@ std::vector<double> ParseSpeedList(const std::string& text) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (item.empty() || *end != '\0' || !(v >= 0.0 && v <= 90.0))
-      throw InputError("--schedule-speeds-mps: '" + item +
+      throw common::InputError("--schedule-speeds-mps: '" + item +
                        "' is not a speed in [0, 90] m/s (expected a comma-separated list, "
                        "e.g. 5,10,15)");
     speeds.push_back(v);
   }
-  if (speeds.empty()) throw InputError("--schedule-speeds-mps: expected at least one speed");
+  if (speeds.empty()) throw common::InputError("--schedule-speeds-mps: expected at least one speed");
   return speeds;
 }
 
@@ -103,7 +103,7 @@ void PrintLqr(const control::LqrResult& r, const linear::LinearModel& model) {
 void DeclareLinearize(io::CommandSet& set) {
   io::Command& c = set.Add("linearize", "Linear model about a trim point (seed eq. (17)-(19))");
   AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "trim speed [m/s]", io::Range::Closed(0.0, 90.0), 10.0);
+  c.AddDouble("speed-mps", "trim speed [m/s]", common::Range::Closed(0.0, 90.0), 10.0);
   c.AddPath("out", "linear-model file (JSON, format hfm-linear-model)").Required();
 }
 
@@ -141,7 +141,7 @@ int RunLqr(const io::ParsedArgs& args) {
   } else {
     s = DefaultSettings();
     if (model.num_states() != 12 || model.num_controls() != 4)
-      throw InputError(args.GetString("model") + ": the model has " +
+      throw common::InputError(args.GetString("model") + ": the model has " +
                        std::to_string(model.num_states()) + " states and " +
                        std::to_string(model.num_controls()) +
                        " controls; give --weights for it (the defaults are for 12 and 4)");
@@ -224,7 +224,7 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
   std::vector<std::string> columns = sim::OutputChannelNames();
   for (const char* c : {"target_x_e_m", "target_y_e_m", "target_z_e_m", "target_psi_deg"})
     columns.push_back(c);
-  io::CsvWriter csv(prefix + ".csv", columns);
+  common::CsvWriter csv(prefix + ".csv", columns);
   control::ads33::FlownHistory flown;
   TimeHistory history;
   history.names = columns;
@@ -243,7 +243,7 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
     aps.integrator += dt * out.command.integratorDt;
     sim::CalcOutputChannels(h, t, x_start, u, ev, &row);
     const control::TrajectorySample ref = traj.Evaluate(t);
-    row.insert(row.end(), {ref.p_E.x(), ref.p_E.y(), ref.p_E.z(), RadToDeg(ref.psi)});
+    row.insert(row.end(), {ref.p_E.x(), ref.p_E.y(), ref.p_E.z(), common::RadToDeg(ref.psi)});
     csv.WriteRow(row);
     rows.push_back(row);
     flown.time.push_back(t);
@@ -256,7 +256,7 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - flight_start).count();
   std::printf("flight: %.2f s simulated in %.2f s wall (%.1fx real time, %s, %.2f deg steps)\n",
               t1 - t0, flight_wall, (t1 - t0) / flight_wall, sim::ToString(tc.method).c_str(),
-              RadToDeg(tc.azimuth_step));
+              tc.azimuth_step.deg());
   std::printf("wrote %s (%zu samples)\n", (prefix + ".csv").c_str(), rows.size());
 
   // ADS-33E-PRF style checks (limits from hfm/control/ads33.cc; see there for what is built in).
@@ -276,7 +276,7 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
     const std::string xl = "time [s]";
     // Seed Figs 12-13 layout: (a) positions with the target, (b) attitude, (c) controls,
     // (d) main-rotor forces as offsets from trim.
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "LQR + PI autopilot: " + which;
     fig.cols = 2;
     fig.AddSubplot("(a) positions", xl, "[m]")
@@ -298,9 +298,9 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
     auto& forces = fig.AddSubplot("(d) main-rotor forces, offset from trim", xl, "[kN]");
     for (const char* name : {"main_Fx_B_n", "main_Fy_B_n", "main_Fz_B_n"})
       forces.AddSeries(t, history.OffsetFromStart(name, 1e-3), name);
-    io::RenderPng(fig, prefix + ".png");
+    common::RenderPng(fig, prefix + ".png");
     // Tracking errors, with the tolerance of the seed's 8 s completion where it applies.
-    io::Figure err;
+    common::Figure err;
     err.title = "Tracking errors (flown - target)";
     const auto minus = [](std::vector<double> a, const std::vector<double>& b) {
       for (size_t i = 0; i < a.size(); ++i) a[i] -= b[i];
@@ -312,7 +312,7 @@ int RunAutopilotFlight(const io::ParsedArgs& args) {
         .AddSeries(t, minus(col("z_e_m"), col("target_z_e_m")), "z_e");
     err.AddSubplot("heading error", xl, "[deg]")
         .AddSeries(t, minus(col("psi_deg"), col("target_psi_deg")), "Psi");
-    io::RenderPng(err, prefix + "_errors.png");
+    common::RenderPng(err, prefix + "_errors.png");
     std::printf("wrote %s.png, %s_errors.png\n", prefix.c_str(), prefix.c_str());
   }
   return 0;

@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <map>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 #include "commands.h"
-#include "hfm/core/units.h"
-#include "hfm/io/csv_writer.h"
-#include "hfm/io/plot.h"
+#include "common/units.h"
+#include "common/csv_writer.h"
+#include "common/plot.h"
 #include "hfm/sim/simulation.h"
 #include "progress.h"
 #include "time_history.h"
@@ -27,7 +27,7 @@ History FlyAndRecord(const vehicle::Helicopter& h, const vehicle::Environment& e
                      const std::string& label) {
   History hist;
   hist.names = sim::OutputChannelNames();
-  io::CsvWriter csv(csv_path, sim::OutputChannelNames());
+  common::CsvWriter csv(csv_path, sim::OutputChannelNames());
   std::vector<double> row;
   ProgressReporter progress(label);
   sim::Simulate(
@@ -59,41 +59,41 @@ void PlotFlight(const History& m, const std::string& prefix) {
   const auto t = m.Column("time_s");
   const std::string xl = "time [s]";
   {
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Positions (earth frame, NED)";
     fig.AddSubplot("north", xl, "x_e [m]").AddSeries(t, m.Column("x_e_m"), "x_e");
     fig.AddSubplot("east", xl, "y_e [m]").AddSeries(t, m.Column("y_e_m"), "y_e");
     fig.AddSubplot("altitude", xl, "-z_e [m]").AddSeries(t, Scaled(m.Column("z_e_m"), -1.0), "-z_e");
-    io::RenderPng(fig, prefix + "_positions.png");
+    common::RenderPng(fig, prefix + "_positions.png");
   }
   {
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Attitude angles";
     fig.AddSubplot("roll", xl, "Phi [deg]").AddSeries(t, m.Column("phi_deg"), "Phi");
     fig.AddSubplot("pitch", xl, "Theta [deg]").AddSeries(t, m.Column("theta_deg"), "Theta");
     fig.AddSubplot("heading", xl, "Psi [deg]").AddSeries(t, m.Column("psi_deg"), "Psi");
-    io::RenderPng(fig, prefix + "_attitude.png");
+    common::RenderPng(fig, prefix + "_attitude.png");
   }
   {
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Control angles";
     fig.cols = 2;
     fig.AddSubplot("main collective", xl, "theta_0 [deg]").AddSeries(t, m.Column("theta_0_deg"), "theta_0");
     fig.AddSubplot("lateral cyclic", xl, "theta_1c [deg]").AddSeries(t, m.Column("theta_1c_deg"), "theta_1c");
     fig.AddSubplot("longitudinal cyclic", xl, "theta_1s [deg]").AddSeries(t, m.Column("theta_1s_deg"), "theta_1s");
     fig.AddSubplot("tail collective", xl, "theta_0T [deg]").AddSeries(t, m.Column("theta_0T_deg"), "theta_0T");
-    io::RenderPng(fig, prefix + "_controls.png");
+    common::RenderPng(fig, prefix + "_controls.png");
   }
   {
     // Main-rotor aerodynamic forces in B, as offsets from their initial (trim) value (seed
     // Fig. 12(d)); the blade-passage (5/rev) content is visible.
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Main rotor forces, body axes, offset from trim";
     const char* names[] = {"main_Fx_B_n", "main_Fy_B_n", "main_Fz_B_n"};
     const char* labels[] = {"dF_x [kN]", "dF_y [kN]", "dF_z [kN]"};
     for (int k = 0; k < 3; ++k)
       fig.AddSubplot(names[k], xl, labels[k]).AddSeries(t, m.OffsetFromStart(names[k], 1e-3), names[k]);
-    io::RenderPng(fig, prefix + "_rotor_forces.png");
+    common::RenderPng(fig, prefix + "_rotor_forces.png");
   }
 }
 
@@ -102,15 +102,15 @@ void PlotFlight(const History& m, const std::string& prefix) {
 void DeclareFly(io::CommandSet& set) {
   io::Command& c = set.Add("fly", "Trim, then fly a manoeuvre and the drift; CSV and PNG output");
   AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "trim speed [m/s]", io::Range::Closed(0.0, 90.0), 10.0);
+  c.AddDouble("speed-mps", "trim speed [m/s]", common::Range::Closed(0.0, 90.0), 10.0);
   c.AddEnum("manoeuvre", "the input to fly", {"collective-pullup", "none"}, "collective-pullup");
-  c.AddDouble("duration-s", "simulated time [s]", io::Range::OpenClosed(0.0, 600.0), 6.0);
-  c.AddDouble("pullup-start-s", "start of the collective input [s]", io::Range::NonNegative(),
+  c.AddDouble("duration-s", "simulated time [s]", common::Range::OpenClosed(0.0, 600.0), 6.0);
+  c.AddDouble("pullup-start-s", "start of the collective input [s]", common::Range::NonNegative(),
               0.5);
   c.AddDouble("pullup-duration-s", "length of the collective input [s] (seed: 2 s)",
-              io::Range::Positive(), 2.0);
+              common::Range::Positive(), 2.0);
   c.AddDouble("pullup-amplitude-deg", "peak collective increase [deg] (seed: 5 deg)",
-              io::Range::Closed(-15.0, 15.0), 5.0);
+              common::Range::Closed(-15.0, 15.0), 5.0);
   c.AddPath("out", "output prefix: PREFIX.csv, PREFIX_drift.csv, PREFIX_response.csv, "
                    "PREFIX_*.png").Required();
   c.AddFlag("no-plots", "write CSV files only");
@@ -140,7 +140,7 @@ int RunFly(const io::ParsedArgs& args) {
   sim::CollectivePullup pullup;
   pullup.start = args.GetDouble("pullup-start-s");
   pullup.duration = args.GetDouble("pullup-duration-s");
-  pullup.amplitude = DegToRad(args.GetDouble("pullup-amplitude-deg"));
+  pullup.amplitude = common::DegToRad(args.GetDouble("pullup-amplitude-deg"));
   const bool with_input = args.GetString("manoeuvre") == "collective-pullup";
   const Eigen::VectorXd u_trim = trimmed.controls;
 
@@ -162,7 +162,7 @@ int RunFly(const io::ParsedArgs& args) {
   std::vector<std::string> columns = {"time_s"};
   for (const auto& c : response_channels) columns.push_back("delta_" + c);
   {
-    io::CsvWriter csv(prefix + "_response.csv", columns);
+    common::CsvWriter csv(prefix + "_response.csv", columns);
     const auto t = man.Column("time_s");
     std::vector<std::vector<double>> deltas;
     for (const auto& c : response_channels) deltas.push_back(Minus(man.Column(c), drift.Column(c)));
@@ -181,7 +181,7 @@ int RunFly(const io::ParsedArgs& args) {
   if (!args.GetFlag("no-plots")) {
     PlotFlight(man, prefix);
     const auto t = man.Column("time_s");
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Response to the collective input, with and without the drift";
     const std::string xl = "time [s]";
     fig.AddSubplot("altitude change", xl, "[m]")
@@ -194,7 +194,7 @@ int RunFly(const io::ParsedArgs& args) {
     fig.AddSubplot("pitch", xl, "Theta [deg]")
         .AddSeries(t, man.Column("theta_deg"), "with drift")
         .AddSeries(t, Minus(man.Column("theta_deg"), drift.Column("theta_deg")), "without drift");
-    io::RenderPng(fig, prefix + "_response.png");
+    common::RenderPng(fig, prefix + "_response.png");
     std::printf("wrote %s_{positions,attitude,controls,rotor_forces,response}.png\n",
                 prefix.c_str());
   }

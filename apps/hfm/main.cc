@@ -12,7 +12,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 int main(int argc, char** argv) {
   using namespace hfm;
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     if (args.command() == "lqr") return apps::RunLqr(args);
     std::cerr << set.Usage();
     return 2;
-  } catch (const InputError& e) {
+  } catch (const common::InputError& e) {
     std::cerr << "hfm: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

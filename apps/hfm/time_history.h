@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hfm::apps {
 
@@ -17,7 +17,7 @@ struct TimeHistory {
   /// The column `name` (which must exist), each value times `scale`.
   std::vector<double> Column(const std::string& name, double scale = 1.0) const {
     const auto it = std::find(names.begin(), names.end(), name);
-    HFM_ASSERT(it != names.end());
+    COMMON_ASSERT(it != names.end());
     const auto c = static_cast<size_t>(it - names.begin());
     std::vector<double> v;
     v.reserve(rows.size());

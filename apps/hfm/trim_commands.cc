@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "commands.h"
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
-#include "hfm/io/csv_writer.h"
-#include "hfm/io/plot.h"
+#include "common/error.h"
+#include "common/units.h"
+#include "common/csv_writer.h"
+#include "common/plot.h"
 #include "progress.h"
 
 namespace hfm::apps {
@@ -15,11 +15,11 @@ namespace hfm::apps {
 void AddAircraftOptions(io::Command& c) {
   c.AddPath("aircraft", "aircraft file (e.g. examples/aircraft/sea_king_mk50.cfg)").Required();
   c.AddDouble("altitude-m", "ISA altitude of the earth-frame origin [m]",
-              io::Range::Closed(-500.0, 6000.0), 0.0);
-  c.AddDouble("isa-offset-k", "ISA temperature deviation [K]", io::Range::Closed(-60.0, 60.0),
+              common::Range::Closed(-500.0, 6000.0), 0.0);
+  c.AddDouble("isa-offset-k", "ISA temperature deviation [K]", common::Range::Closed(-60.0, 60.0),
               0.0);
   c.AddDouble("azimuth-step-deg", "main-rotor azimuth per time step [deg] (seed Table 2)",
-              io::Range::OpenClosed(0.0, 30.0), 1.0);
+              common::Range::OpenClosed(0.0, 30.0), 1.0);
   c.AddEnum("integrator", "time integration method", {"rk4", "heun2", "ab2"}, "rk4");
 }
 
@@ -32,7 +32,7 @@ vehicle::Environment ReadEnvironment(const io::ParsedArgs& args) {
 
 trim::TrimConfig ReadTrimConfig(const io::ParsedArgs& args) {
   trim::TrimConfig c;
-  c.azimuth_step = DegToRad(args.GetDouble("azimuth-step-deg"));
+  c.azimuth_step = sim::AzimuthStep::FromDegrees(args.GetDouble("azimuth-step-deg"));
   c.method = sim::ParseIntegrationMethod(args.GetString("integrator"));
   return c;
 }
@@ -44,9 +44,9 @@ void PrintTrim(const trim::TrimResult& r) {
       "trim at %.2f m/s: theta_0 %.3f deg, theta_1c %.3f deg, theta_1s %.3f deg, "
       "Theta %.3f deg, Phi %.3f deg, theta_0T %.3f deg; main-rotor power %.1f kW, tail %.1f "
       "kW\n",
-      r.condition.speed, RadToDeg(r.variables[0]), RadToDeg(r.variables[1]),
-      RadToDeg(r.variables[2]), RadToDeg(r.variables[3]), RadToDeg(r.variables[4]),
-      RadToDeg(r.variables[5]), r.main_rotor_power / 1e3, r.tail_rotor_power / 1e3);
+      r.condition.speed, common::RadToDeg(r.variables[0]), common::RadToDeg(r.variables[1]),
+      common::RadToDeg(r.variables[2]), common::RadToDeg(r.variables[3]), common::RadToDeg(r.variables[4]),
+      common::RadToDeg(r.variables[5]), r.main_rotor_power / 1e3, r.tail_rotor_power / 1e3);
   std::printf("  %s\n", r.message.c_str());
 }
 
@@ -58,7 +58,7 @@ const std::vector<std::string> kTrimColumns = {
 
 std::vector<double> TrimRow(const trim::TrimResult& r) {
   std::vector<double> row = {r.condition.speed};
-  for (int i = 0; i < 6; ++i) row.push_back(RadToDeg(r.variables[i]));
+  for (int i = 0; i < 6; ++i) row.push_back(common::RadToDeg(r.variables[i]));
   row.push_back(r.main_rotor_power);
   row.push_back(r.tail_rotor_power);
   row.push_back(r.main_rotor_thrust);
@@ -91,10 +91,10 @@ trim::TrimResult TrimOrExit(const vehicle::Helicopter& h, const vehicle::Environ
 void DeclareTrim(io::CommandSet& set) {
   io::Command& c = set.Add("trim", "Trim straight flight (Newton, seed eq. (5)-(8))");
   AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "ground speed along the heading [m/s]", io::Range::Closed(0.0, 90.0),
+  c.AddDouble("speed-mps", "ground speed along the heading [m/s]", common::Range::Closed(0.0, 90.0),
               0.0);
-  c.AddDouble("climb-mps", "climb rate, positive up [m/s]", io::Range::Closed(-15.0, 15.0), 0.0);
-  c.AddDouble("heading-deg", "heading [deg]", io::Range::Closed(-360.0, 360.0), 0.0);
+  c.AddDouble("climb-mps", "climb rate, positive up [m/s]", common::Range::Closed(-15.0, 15.0), 0.0);
+  c.AddDouble("heading-deg", "heading [deg]", common::Range::Closed(-360.0, 360.0), 0.0);
   c.AddPath("out", "write the trim result as a one-row CSV file");
   c.AddFlag("log", "print the Newton iteration log");
 }
@@ -104,11 +104,11 @@ int RunTrim(const io::ParsedArgs& args) {
   trim::TrimCondition cond;
   cond.speed = args.GetDouble("speed-mps");
   cond.climb_rate = args.GetDouble("climb-mps");
-  cond.heading = DegToRad(args.GetDouble("heading-deg"));
+  cond.heading = common::DegToRad(args.GetDouble("heading-deg"));
   const trim::TrimResult r =
       TrimOrExit(h, ReadEnvironment(args), cond, ReadTrimConfig(args), args.GetFlag("log"));
   if (auto out = args.GetOptionalString("out")) {
-    io::CsvWriter csv(*out, kTrimColumns);
+    common::CsvWriter csv(*out, kTrimColumns);
     csv.WriteRow(TrimRow(r));
     std::printf("wrote %s\n", out->c_str());
   }
@@ -118,9 +118,9 @@ int RunTrim(const io::ParsedArgs& args) {
 void DeclareSweep(io::CommandSet& set) {
   io::Command& c = set.Add("sweep", "Trim over a range of speeds (controls, attitudes, power)");
   AddAircraftOptions(c);
-  c.AddDouble("from-mps", "first speed [m/s]", io::Range::Closed(0.0, 90.0), 0.0);
-  c.AddDouble("to-mps", "last speed [m/s]", io::Range::Closed(0.0, 90.0), 60.0);
-  c.AddDouble("step-mps", "speed step [m/s]", io::Range::OpenClosed(0.0, 90.0), 5.0);
+  c.AddDouble("from-mps", "first speed [m/s]", common::Range::Closed(0.0, 90.0), 0.0);
+  c.AddDouble("to-mps", "last speed [m/s]", common::Range::Closed(0.0, 90.0), 60.0);
+  c.AddDouble("step-mps", "speed step [m/s]", common::Range::OpenClosed(0.0, 90.0), 5.0);
   c.AddPath("out", "CSV file of the sweep").Required();
   c.AddPath("plot", "PNG plot of the sweep");
 }
@@ -131,8 +131,8 @@ int RunSweep(const io::ParsedArgs& args) {
   const trim::TrimConfig config = ReadTrimConfig(args);
   const double from = args.GetDouble("from-mps"), to = args.GetDouble("to-mps"),
                step = args.GetDouble("step-mps");
-  if (to < from) throw InputError("hfm sweep: --to-mps must not be less than --from-mps");
-  io::CsvWriter csv(args.GetString("out"), kTrimColumns);
+  if (to < from) throw common::InputError("hfm sweep: --to-mps must not be less than --from-mps");
+  common::CsvWriter csv(args.GetString("out"), kTrimColumns);
   ProgressReporter progress("sweep");
   trim::TrimResult previous;
   bool have_previous = false;
@@ -158,7 +158,7 @@ int RunSweep(const io::ParsedArgs& args) {
   progress.Done();
   std::printf("wrote %s\n", args.GetString("out").c_str());
   if (auto plot = args.GetOptionalString("plot")) {
-    io::Figure fig;
+    common::Figure fig;
     fig.title = "Sea King trim sweep (straight and level)";
     fig.cols = 2;
     const auto column = [&](int c, double scale = 1.0) {
@@ -186,7 +186,7 @@ int RunSweep(const io::ParsedArgs& args) {
     fig.AddSubplot("trim residual", xl, "|F| [N], |M| [N m]")
         .AddSeries(speed, column(11), "|F|")
         .AddSeries(speed, column(12), "|M|");
-    io::RenderPng(fig, *plot);
+    common::RenderPng(fig, *plot);
     std::printf("wrote %s\n", plot->c_str());
   }
   return failures == 0 ? 0 : 3;

@@ -29,7 +29,7 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/sim/integrator.h"
 #include "hfm/sim/simulation.h"
 #include "hfm/trim/trimmer.h"
@@ -136,7 +136,7 @@ std::vector<StateAndControls> MakeRandomStates(const Helicopter& h,
     x[8] = -50.0 * (1 + U(rng));
     for (int offset : {h.main_rotor_offset(), h.tail_rotor_offset()}) {
       const auto& r = offset == h.main_rotor_offset() ? h.main_rotor() : h.tail_rotor();
-      x[offset] = hfm::kPi * (1 + U(rng));
+      x[offset] = common::kPi * (1 + U(rng));
       for (int b = 0; b < r.num_blades(); ++b) {
         x[offset + r.beta_index(b)] = 0.1 * U(rng);
         x[offset + r.betaDt_index(b)] = 2.0 * U(rng);
@@ -146,8 +146,8 @@ std::vector<StateAndControls> MakeRandomStates(const Helicopter& h,
       x[offset + r.inflow_index() + 2] = 0.01 * U(rng);
     }
     Eigen::VectorXd u(hfm::vehicle::kNumControls);
-    u << hfm::DegToRad(12.0 + 4 * U(rng)), hfm::DegToRad(3 * U(rng)), hfm::DegToRad(3 * U(rng)),
-        hfm::DegToRad(10.0 + 5 * U(rng));
+    u << common::DegToRad(12.0 + 4 * U(rng)), common::DegToRad(3 * U(rng)), common::DegToRad(3 * U(rng)),
+        common::DegToRad(10.0 + 5 * U(rng));
     out.push_back({std::move(x), std::move(u)});
   }
   return out;
@@ -231,7 +231,7 @@ int main(int argc, char** argv) try {
   {
     hfm::sim::SimulationConfig sc;
     sc.method = hfm::sim::IntegrationMethod::kRk4;
-    sc.duration = 2.0 * hfm::kPi / mr.rotor_speed;
+    sc.duration = 2.0 * common::kPi / mr.rotor_speed;
     hfm::sim::Simulate(
         h, env, fwd.state, [&](double, const Eigen::VectorXd&, Eigen::VectorXd* u) { *u = u_trim; },
         sc, [&](std::int64_t, double, const Eigen::VectorXd& x, const Eigen::VectorXd&,
@@ -267,7 +267,7 @@ int main(int argc, char** argv) try {
     for (auto method : {hfm::sim::IntegrationMethod::kRk4, hfm::sim::IntegrationMethod::kHeun2,
                         hfm::sim::IntegrationMethod::kAdamsBashforth2}) {
       hfm::sim::SimulationConfig sc;
-      sc.azimuth_step = hfm::DegToRad(step_deg);
+      sc.azimuth_step = hfm::sim::AzimuthStep::FromDegrees(step_deg);
       sc.method = method;
       sc.duration = opt.duration;
       const Clock c;

@@ -25,7 +25,7 @@
 
 #include "coupling/remote_loads_source.h"
 #include "coupling/server_session.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/vehicle/helicopter.h"
 
 namespace {
@@ -54,20 +54,20 @@ class SurrogateHandler final : public StepHandler {
     char t[64];
     std::snprintf(t, sizeof t, "%a", time);
     f << "hfm_loads_server checkpoint\nstep " << step << "\ntime " << t << "\nhash " << a_.aircraft_hash << "\n";
-    if (!f) throw hfm::InputError("hfm_loads_server: cannot write checkpoint '" + path + "'");
+    if (!f) throw common::InputError("hfm_loads_server: cannot write checkpoint '" + path + "'");
     return path;
   }
   void ReadCheckpoint(const std::string& tag, int64_t step, double time) override {
     const std::string path = dir_ + "/" + tag + ".server";
     std::ifstream f(path);
-    if (!f) throw hfm::InputError("hfm_loads_server: no checkpoint '" + path + "'; give --checkpoint-dir of the first run");
+    if (!f) throw common::InputError("hfm_loads_server: no checkpoint '" + path + "'; give --checkpoint-dir of the first run");
     std::string header, k1, k2, k3, ts, hash;
     int64_t s = 0;
     std::getline(f, header);
     f >> k1 >> s >> k2 >> ts >> k3 >> hash;
     const double t = std::strtod(ts.c_str(), nullptr);
     if (s != step || t != time || hash != a_.aircraft_hash)
-      throw hfm::InputError("hfm_loads_server: checkpoint '" + path + "' is of step " + std::to_string(s) +
+      throw common::InputError("hfm_loads_server: checkpoint '" + path + "' is of step " + std::to_string(s) +
                             " (aircraft " + hash + "), the client restarts from step " + std::to_string(step) +
                             " (aircraft " + a_.aircraft_hash + ")");
     // The surrogate model is stateless between steps (the state travels in every request).
@@ -86,10 +86,10 @@ int Serve(const std::map<std::string, std::string>& args) {
     return it == args.end() ? def : it->second;
   };
   const std::string aircraft = get("--aircraft", "");
-  if (aircraft.empty()) throw hfm::InputError("hfm_loads_server: --aircraft FILE is required");
+  if (aircraft.empty()) throw common::InputError("hfm_loads_server: --aircraft FILE is required");
   const hfm::vehicle::Helicopter heli = hfm::vehicle::Helicopter::FromFile(aircraft);
   const hfm::vehicle::Environment env;
-  const double azimuth_step = hfm::DegToRad(std::stod(get("--azimuth-step-deg", "1")));
+  const auto azimuth_step = hfm::sim::AzimuthStep::FromDegrees(std::stod(get("--azimuth-step-deg", "1")));
   ServerConfig cfg;
   cfg.endpoint = get("--endpoint", "tcp://127.0.0.1:*");
   cfg.identity = "hfm_loads_server (libhfm surrogate, " + heli.config().name + ")";
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
       for (int i = 1; i < argc; ++i) {
         const std::string k = argv[i];
         if (k.rfind("--", 0) != 0 || i + 1 >= argc)
-          throw hfm::InputError("hfm_loads_server: bad argument '" + k + "'; usage: hfm_loads_server --aircraft FILE "
+          throw common::InputError("hfm_loads_server: bad argument '" + k + "'; usage: hfm_loads_server --aircraft FILE "
                                 "[--endpoint E] [--azimuth-step-deg D] [--checkpoint-dir DIR] [--hello-timeout-s S]");
         args[k] = argv[++i];
       }

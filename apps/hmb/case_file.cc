@@ -7,16 +7,16 @@
 #include <set>
 #include <sstream>
 
-#include "hfm/core/error.h"
-#include "hfm/io/config_file.h"
+#include "common/error.h"
+#include "common/config_file.h"
 #include "hmb/grid/generators.h"
 #include "hmb/io/plot3d.h"
 #include "hmb/io/probes.h"
 
 namespace hmb::app {
 
-using hfm::io::ConfigSection;
-using hfm::io::Range;
+using common::ConfigSection;
+using common::Range;
 
 Eigen::Vector3d MotionCase::Position(double t, const Eigen::Vector3d& x0) const {
   Eigen::Vector3d r = x0 - centre_nd;
@@ -55,7 +55,7 @@ grid::IntVect ReadNumCells(const ConfigSection& g) {
   return {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2])};
 }
 
-void ReadGrid(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadGrid(const common::ConfigDocument& doc, Case& c) {
   const auto& g = doc.Section("grid");
   const std::string gen =
       g.GetEnum("generator", {"cavity", "box", "channel", "flat_plate", "cylinder", "plot3d"});
@@ -113,13 +113,13 @@ void ReadGrid(const hfm::io::ConfigDocument& doc, Case& c) {
   }
   try {
     grid::ValidateGrid(c.grid);  // negative volumes, unmatched faces, missing BCs
-  } catch (const hfm::InputError& e) {
-    throw hfm::InputError(doc.path() + ":" + std::to_string(g.line()) + ": [grid] " + key +
+  } catch (const common::InputError& e) {
+    throw common::InputError(doc.path() + ":" + std::to_string(g.line()) + ": [grid] " + key +
                           " = " + value + ": invalid grid: " + e.what());
   }
 }
 
-void ReadFlowAndNumerics(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadFlowAndNumerics(const common::ConfigDocument& doc, Case& c) {
   auto& cfg = c.config;
   const auto& f = doc.Section("flow");
   const double mach = f.GetDouble("mach", Range::OpenClosed(0.0, 10.0));
@@ -155,7 +155,7 @@ void ReadFlowAndNumerics(const hfm::io::ConfigDocument& doc, Case& c) {
     throw nm.MakeError("cfl_max", "expected cfl_max >= cfl = " + std::to_string(cfg.cfl));
 }
 
-void ReadTime(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadTime(const common::ConfigDocument& doc, Case& c) {
   const auto& t = doc.Section("time");
   c.mode_name = t.GetEnum("mode", {"steady", "dual", "explicit"});
   c.mode = c.mode_name == "steady" ? TimeMode::kSteady
@@ -176,18 +176,18 @@ void ReadTime(const hfm::io::ConfigDocument& doc, Case& c) {
     if (auto v = t.GetOptionalDouble("explicit_cfl", Range::OpenClosed(0.0, 2.0))) c.explicit_cfl = *v;
 }
 
-void ReadReference(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadReference(const common::ConfigDocument& doc, Case& c) {
   if (!doc.HasSection("reference")) return;
   const auto& r = doc.Section("reference");
   c.reference_kind = r.GetEnum("frame", {"earth_fixed", "wind_tunnel", "generic"});
   const double rho = r.GetDouble("density_kg_per_m3", Range::Positive());
   try {
     if (c.reference_kind == "earth_fixed") {
-      c.reference = hfm::MakeHmbEarthFixedReference(
+      c.reference = common::MakeHmbEarthFixedReference(
           r.GetDouble("rotor_radius_m", Range::Positive()),
           r.GetDouble("rotor_speed_rad_per_s", Range::Positive()), rho);
     } else if (c.reference_kind == "wind_tunnel") {
-      c.reference = hfm::MakeHmbWindTunnelReference(
+      c.reference = common::MakeHmbWindTunnelReference(
           r.GetDouble("rotor_radius_m", Range::Positive()),
           r.GetDouble("rotor_speed_rad_per_s", Range::Positive()),
           r.GetDouble("chord_m", Range::Positive()),
@@ -195,8 +195,8 @@ void ReadReference(const hfm::io::ConfigDocument& doc, Case& c) {
     } else {
       // Plain reference values (no rotor): only the derived references (time, force, moment,
       // pressure) are used; the rotor entries are set to L_ref and V_ref.
-      hfm::HmbReference h;
-      h.frame = hfm::HmbNondimFrame::kWindTunnel;
+      common::HmbReference h;
+      h.frame = common::HmbNondimFrame::kWindTunnel;
       h.length = r.GetDouble("length_m", Range::Positive());
       h.velocity = r.GetDouble("velocity_m_per_s", Range::Positive());
       h.density = rho;
@@ -205,7 +205,7 @@ void ReadReference(const hfm::io::ConfigDocument& doc, Case& c) {
       h.Validate();
       c.reference = h;
     }
-  } catch (const hfm::InputError& e) {
+  } catch (const common::InputError& e) {
     throw r.MakeSectionError(std::string("inconsistent reference values: ") + e.what());
   }
 }
@@ -224,7 +224,7 @@ Eigen::Vector3d ReadVectorNdOrSi(const ConfigSection& s, const Case& c, const st
   return Eigen::Vector3d::Zero();
 }
 
-void ReadMotion(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadMotion(const common::ConfigDocument& doc, Case& c) {
   if (!doc.HasSection("motion")) return;
   const auto& m = doc.Section("motion");
   auto& mo = c.motion;
@@ -239,7 +239,7 @@ void ReadMotion(const hfm::io::ConfigDocument& doc, Case& c) {
     throw m.MakeSectionError("grid motion (ALE) needs [time] mode = dual; got mode = " + c.mode_name);
 }
 
-void ReadCoupling(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadCoupling(const common::ConfigDocument& doc, Case& c) {
   if (!doc.HasSection("coupling")) return;
   const auto& k = doc.Section("coupling");
   auto& cc = c.coupling;
@@ -274,7 +274,7 @@ void ReadCoupling(const hfm::io::ConfigDocument& doc, Case& c) {
                              "with wall_family = <no-slip wall family>");
 }
 
-void ReadWallsProbesLoads(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadWallsProbesLoads(const common::ConfigDocument& doc, Case& c) {
   const auto walls = NoSlipFamilies(c.grid);
   for (const std::string& s : doc.SectionNames("wall.")) {
     const auto& w = doc.Section(s);
@@ -310,7 +310,7 @@ void ReadWallsProbesLoads(const hfm::io::ConfigDocument& doc, Case& c) {
   }
 }
 
-void ReadOutputAndRestart(const hfm::io::ConfigDocument& doc, Case& c) {
+void ReadOutputAndRestart(const common::ConfigDocument& doc, Case& c) {
   if (doc.HasSection("output")) {
     const auto& o = doc.Section("output");
     if (auto v = o.GetOptionalString("directory")) c.out_dir = *v;
@@ -339,7 +339,7 @@ void ReadOutputAndRestart(const hfm::io::ConfigDocument& doc, Case& c) {
 }  // namespace
 
 Case ReadCase(const std::string& path) {
-  const auto doc = hfm::io::ConfigDocument::ParseFile(path);
+  const auto doc = common::ConfigDocument::ParseFile(path);
   Case c;
   c.path = path;
   ReadGrid(doc, c);
@@ -354,7 +354,7 @@ Case ReadCase(const std::string& path) {
   try {
     c.config.Validate();
   } catch (const std::invalid_argument& e) {
-    throw hfm::InputError(path + ": [numerics]/[flow]: " + e.what());
+    throw common::InputError(path + ": [numerics]/[flow]: " + e.what());
   }
   return c;
 }

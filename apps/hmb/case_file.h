@@ -1,7 +1,7 @@
 // The hmb case file: a typed Case and ReadCase, which parses and validates it
-// (hfm::io::ConfigDocument). The format is documented at the top of hmb_main.cc.
+// (common::ConfigDocument). The format is documented at the top of hmb_main.cc.
 //
-// Every error is an hfm::InputError whose message names the file, the line, the section, the
+// Every error is an common::InputError whose message names the file, the line, the section, the
 // key, the value and what was expected (unknown keys: "did you mean"); grid problems
 // (negative volumes, unmatched faces, missing boundary conditions) name the case file and the
 // grid key as well as the block, face and cell.
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "hfm/core/hmb_nondim.h"
+#include "common/hmb_nondim.h"
 #include "hmb/grid/multiblock_grid.h"
 #include "hmb/solver/flow_solver.h"
 
@@ -98,13 +98,13 @@ struct Case {
   std::vector<LoadsCase> loads;
   MotionCase motion;
   /// Given by [reference]: SI values of the non-dimensional ones (seed Table 2 columns).
-  std::optional<hfm::HmbReference> reference;
+  std::optional<common::HmbReference> reference;
   std::string reference_kind;  ///< "earth_fixed", "wind_tunnel" or "generic".
   RestartCase restart;
   CouplingCase coupling;
 };
 
-/// Reads and validates a case file. Throws hfm::InputError (see the file comment).
+/// Reads and validates a case file. Throws common::InputError (see the file comment).
 Case ReadCase(const std::string& path);
 
 }  // namespace hmb::app

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "coupling/server_session.h"
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hfm/core/frames.h"
 #include "hmb/io/wall_loads.h"
 #include "hmb/parallel/abort.h"
@@ -40,7 +40,7 @@ void PlaceNodes(const GridPose& pose, const std::vector<Vec3>& x0, std::vector<V
 
 GridPose CalcGridPose(const coupling::RigidBodyState& b, const coupling::SessionAgreement& a) {
   const Mat3 R_EB = hfm::CalcRotationEB(b.euler_EB[0], b.euler_EB[1], b.euler_EB[2]);
-  const hfm::HmbGridFrame& g = a.grid_frame;
+  const common::HmbGridFrame& g = a.grid_frame;
   GridPose pose;
   pose.p_GB_G = a.nondim.NondimLength(g.PointEToG(b.p_EB_E));
   pose.R_nodes = g.R_GE() * R_EB * g.R_EG;
@@ -166,13 +166,13 @@ class CoupledFlow {
     return path;
   }
 
-  /// Throws hfm::InputError (all ranks) if the checkpoint is missing or is not of (step, time).
+  /// Throws common::InputError (all ranks) if the checkpoint is missing or is not of (step, time).
   void Restart(const std::string& tag, std::int64_t step_index, double time_s) {
     const std::string path = CheckpointPath(c_, tag);
     const ProgramRestartState p = ReadRestartFile(path, c_, s_, grid_, dist_, comm_);
     const double t = p.time_offset_s + c_.reference->SiTime(s_.time());
     if (p.step != step_index || !(std::abs(t - time_s) <= 1e-9 * std::max(1.0, std::abs(t))))
-      throw hfm::InputError("checkpoint '" + path + "' holds step " + std::to_string(p.step) + " at t = " +
+      throw common::InputError("checkpoint '" + path + "' holds step " + std::to_string(p.step) + " at t = " +
                             std::to_string(t) + " s; the client restarts from step " +
                             std::to_string(step_index) + " at t = " + std::to_string(time_s) + " s");
     time_offset_s_ = p.time_offset_s;
@@ -220,7 +220,7 @@ coupling::SessionAgreement MakeAgreement(const Case& c) {
   coupling::SessionAgreement a;
   a.dt = c.reference->SiTime(c.dt_nd);
   a.nondim = *c.reference;
-  a.grid_frame = hfm::MakeHmbGridFrameZUp(c.coupling.grid_origin_e_m);
+  a.grid_frame = common::MakeHmbGridFrameZUp(c.coupling.grid_origin_e_m);
   for (const auto& comp : c.coupling.components) a.components.push_back(comp.name);
   a.aircraft_hash = c.coupling.aircraft_hash;
   return a;
@@ -268,7 +268,7 @@ class Handler final : public coupling::StepHandler {
  private:
   static Message Tagged(Command cmd, const std::string& tag, int64_t step_index, double time) {
     if (tag.size() >= kMaxTag || tag.find_first_of("/\\") != std::string::npos)
-      throw hfm::InputError("checkpoint tag '" + tag + "': expected at most " + std::to_string(kMaxTag - 1) +
+      throw common::InputError("checkpoint tag '" + tag + "': expected at most " + std::to_string(kMaxTag - 1) +
                             " characters and no path separators");
     Message m;
     m.command = cmd;

@@ -5,7 +5,7 @@
 //
 // The grid and the aircraft (seed Section 2.4, earth-fixed frame): the grid moves rigidly with
 // the aircraft through the earth-fixed grid frame G (z-up, origin at [coupling]
-// grid_origin_e_m in E; hfm::MakeHmbGridFrameZUp). Its node coordinates x0 in the case are
+// grid_origin_e_m in E; common::MakeHmbGridFrameZUp). Its node coordinates x0 in the case are
 // those of the aircraft at zero attitude with its CG at the origin, in G's axes, so at a state
 // (p_EB_E, R_EB) a node is at
 //     x_G = p_GB_G + R_GB R_EG x0,   R_GB = R_GE R_EB,   p_GB_G = R_GE (p_EB_E - p_EGo_E),

@@ -6,8 +6,8 @@
 // message names the file, section, key, value and what was expected), 1 other failures (e.g.
 // a diverged solution). One progress line per step on stdout (rank 0).
 //
-// Case file (hfm/io/config_file.h format; unknown keys are errors with "did you mean").
-// Flow quantities are non-dimensional (suffix _nd; seed Table 2, hfm/core/hmb_nondim.h):
+// Case file (common/config_file.h format; unknown keys are errors with "did you mean").
+// Flow quantities are non-dimensional (suffix _nd; seed Table 2, common/hmb_nondim.h):
 // rho / rho_ref, u / V_ref, p / (rho_ref V_ref^2), x / L_ref, t / (L_ref / V_ref), with
 // rho_ref the free-stream density, L_ref = 1 grid unit and V_ref the velocity that `mach` and
 // `reynolds` refer to (free stream, lid or, earth-fixed, the rotor tip speed).
@@ -80,7 +80,7 @@
 #include <string>
 
 #include "case_file.h"
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/parallel/partition.h"
 #include "hmb/solver/flow_solver.h"
 #include "outputs.h"
@@ -107,18 +107,18 @@ CommandLine ParseCommandLine(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       cl.help = true;
     } else if (a == "--restart") {
-      if (i + 1 >= argc) throw hfm::InputError("--restart: expected a file name after it");
+      if (i + 1 >= argc) throw common::InputError("--restart: expected a file name after it");
       cl.restart = argv[++i];
     } else if (a.rfind("--", 0) == 0) {
-      throw hfm::InputError("unknown option '" + a + "'; " + kUsage);
+      throw common::InputError("unknown option '" + a + "'; " + kUsage);
     } else if (cl.case_path.empty()) {
       cl.case_path = a;
     } else {
-      throw hfm::InputError("unexpected argument '" + a + "'; " + kUsage);
+      throw common::InputError("unexpected argument '" + a + "'; " + kUsage);
     }
   }
   if (cl.help) return cl;
-  if (cl.case_path.empty()) throw hfm::InputError(std::string("no case file given; ") + kUsage);
+  if (cl.case_path.empty()) throw common::InputError(std::string("no case file given; ") + kUsage);
   return cl;
 }
 
@@ -151,14 +151,14 @@ int Run(const CommandLine& cl, MPI_Comm comm, int rank, int size) {
   if (c.coupling.enabled) {
 #if HMB_WITH_COUPLING
     if (c.restart.read)
-      throw hfm::InputError(c.path + ": [coupling]: a coupled run restarts when its client asks "
+      throw common::InputError(c.path + ": [coupling]: a coupled run restarts when its client asks "
                             "(RestartRequest), not from --restart or [restart] read");
     if (rank == 0)
       std::printf("hmb: %s: %s, %lld cells, %d ranks: coupling server (seed Sec. 2.4 earth-fixed frame)\n",
                   c.path.c_str(), c.grid_description.c_str(), static_cast<long long>(s.global_cells()), size);
     return app::ServeCoupling(c, s, part.grid, part.distribution, comm);
 #else
-    throw hfm::InputError(c.path + ": [coupling]: this hmb was built without coupling_proto "
+    throw common::InputError(c.path + ": [coupling]: this hmb was built without coupling_proto "
                           "(configure with -DSKDI_BUILD_COUPLING=ON)");
 #endif
   }
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   try {
     rc = Run(ParseCommandLine(argc, argv), comm, rank, size);
-  } catch (const hfm::InputError& e) {
+  } catch (const common::InputError& e) {
     if (rank == 0) std::fprintf(stderr, "hmb: error: %s\n", e.what());
     rc = 2;
   } catch (const std::exception& e) {

@@ -5,7 +5,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/io/restart.h"
 #include "hmb/io/vtk_writer.h"
 #include "hmb/io/wall_loads.h"
@@ -97,7 +97,7 @@ ProbeCsv::ProbeCsv(const Case& c, const grid::MultiBlockGrid& grid,
   for (const auto& p : c.probes) {
     const io::ProbeLocation l = io::LocatePoint(grid, p.position_nd);
     if (l.block < 0)
-      throw hfm::InputError(c.path + ": [probe." + p.name + "] position_nd = [" + Vec(p.position_nd) +
+      throw common::InputError(c.path + ": [probe." + p.name + "] position_nd = [" + Vec(p.position_nd) +
                             "]: outside the grid");
     loc_.push_back(l);
     owner_.push_back(dist.owner(l.block));
@@ -105,7 +105,7 @@ ProbeCsv::ProbeCsv(const Case& c, const grid::MultiBlockGrid& grid,
   OpenCsv(out_, path_, rank_, comm_);
   if (rank_ != 0) return;
   out_ << "# hmb probes: nearest-cell values (no interpolation), non-dimensional (seed Table 2, "
-          "hfm/core/hmb_nondim.h: rho / rho_ref, u / V_ref, p / (rho_ref V_ref^2)); probes are "
+          "common/hmb_nondim.h: rho / rho_ref, u / V_ref, p / (rho_ref V_ref^2)); probes are "
           "fixed in the grid (they move with it); velocities relative to the earth-fixed frame G\n";
   for (std::size_t p = 0; p < loc_.size(); ++p)
     out_ << "# probe " << c.probes[p].name << " position_nd " << Vec(c.probes[p].position_nd)
@@ -152,7 +152,7 @@ LoadsCsv::LoadsCsv(const Case& c, MPI_Comm comm)
        << "# axes: G, the earth-fixed CFD grid frame of seed Section 2.4 (the node coordinates);"
        << (c.motion.enabled ? " the grid moves rigidly in G ([motion]);" : " the grid is fixed in G;")
        << " moment about the family's moment_centre_nd, attached to the grid\n"
-       << "# non-dimensional (seed Table 2, hfm/core/hmb_nondim.h): force_nd = F / (rho_ref V_ref^2 "
+       << "# non-dimensional (seed Table 2, common/hmb_nondim.h): force_nd = F / (rho_ref V_ref^2 "
           "L_ref^2), moment_nd = M / (rho_ref V_ref^2 L_ref^3); C = force_nd / (0.5 A_ref_nd), "
           "C_m = moment_nd / (0.5 A_ref_nd l_ref_nd)\n";
   if (c.reference)
@@ -271,20 +271,20 @@ ProgramRestartState ReadRestartFile(const std::string& path, const Case& c, solv
   auto get = [&](const std::string& k) {
     auto it = sc.find(k);
     if (it == sc.end())
-      throw hfm::InputError("restart file '" + path + "': scalar '" + k +
+      throw common::InputError("restart file '" + path + "': scalar '" + k +
                             "' is missing (not written by the hmb program?)");
     return it->second;
   };
   const char* modes[] = {"steady", "dual", "explicit"};
   const int mode = static_cast<int>(get("mode"));
   if (mode != static_cast<int>(c.mode))
-    throw hfm::InputError("restart file '" + path + "' was written in [time] mode = " +
+    throw common::InputError("restart file '" + path + "' was written in [time] mode = " +
                           (mode >= 0 && mode < 3 ? modes[mode] : "?") + "; the case " + c.path +
                           " has mode = " + c.mode_name + " (expected the same mode)");
   // Grid motion from [motion] or from a coupling client: whatever the solver has been given.
   const bool moving = st.moving;
   if ((get("moving") != 0.0) != moving)
-    throw hfm::InputError("restart file '" + path + "' was written " + (moving ? "without" : "with") +
+    throw common::InputError("restart file '" + path + "' was written " + (moving ? "without" : "with") +
                           " grid motion; the case " + c.path +
                           (moving ? " moves the grid ([motion] or [coupling])" : " does not") +
                           " (expected the same)");

@@ -38,7 +38,7 @@ class ProbeCsv {
   std::string path_;
   std::vector<io::ProbeLocation> loc_;
   std::vector<int> owner_;
-  std::optional<hfm::HmbReference> ref_;
+  std::optional<common::HmbReference> ref_;
   MPI_Comm comm_;
   int rank_{0};
   std::ofstream out_;
@@ -84,7 +84,7 @@ void WriteRestartFile(const std::string& path, const Case& c, solver::FlowSolver
                       const grid::MultiBlockGrid& grid, const parallel::BlockDistribution& dist,
                       MPI_Comm comm, const ProgramRestartState& p);
 /// Reads `path` into the solver (which must be set up like the writing run: grid motion
-/// set); throws hfm::InputError naming the file on any mismatch with the case.
+/// set); throws common::InputError naming the file on any mismatch with the case.
 ProgramRestartState ReadRestartFile(const std::string& path, const Case& c, solver::FlowSolver& s,
                                     const grid::MultiBlockGrid& grid,
                                     const parallel::BlockDistribution& dist, MPI_Comm comm);

@@ -26,8 +26,8 @@ namespace {
 SessionAgreement Agreement() {
   SessionAgreement a;
   a.dt = 0.0005;
-  a.nondim = hfm::MakeHmbEarthFixedReference(9.45, 21.0, 1.225);
-  a.grid_frame = hfm::MakeHmbGridFrameZUp();
+  a.nondim = common::MakeHmbEarthFixedReference(9.45, 21.0, 1.225);
+  a.grid_frame = common::MakeHmbGridFrameZUp();
   a.components = {"main_rotor", "tail_rotor", "fuselage", "tailplane", "fin", "c6", "c7", "c8"};
   a.aircraft_hash = "bench";
   return a;

@@ -79,7 +79,7 @@ v1::Frame ToWire(WireFrame f) {
     case WireFrame::kBody: return v1::FRAME_BODY;
     case WireFrame::kGrid: return v1::FRAME_CFD_GRID;
   }
-  HFM_ASSERT(false);
+  COMMON_ASSERT(false);
 }
 
 WireFrame FromWire(v1::Frame f, const std::string& what) {
@@ -103,7 +103,7 @@ Eigen::Vector3d VectorToB(const Eigen::Vector3d& v, WireFrame f, const Eigen::Ma
     case WireFrame::kEarthNed: return R_EB.transpose() * v;
     case WireFrame::kGrid: return a.grid_frame.VectorGToB(R_EB, v);
   }
-  HFM_ASSERT(false);
+  COMMON_ASSERT(false);
 }
 
 Eigen::Vector3d PointToB(const Eigen::Vector3d& p, WireFrame f, const RigidBodyState& b,
@@ -113,7 +113,7 @@ Eigen::Vector3d PointToB(const Eigen::Vector3d& p, WireFrame f, const RigidBodyS
     case WireFrame::kEarthNed: return R_EB.transpose() * (p - b.p_EB_E);
     case WireFrame::kGrid: return a.grid_frame.PointGToB(b.p_EB_E, R_EB, p);
   }
-  HFM_ASSERT(false);
+  COMMON_ASSERT(false);
 }
 
 }  // namespace
@@ -163,7 +163,7 @@ v1::Hello MakeHello(const SessionAgreement& a, const std::string& identity,
   for (const auto& c : capabilities) h.add_capabilities(c);
   h.set_dt_s(a.dt);
   auto* n = h.mutable_nondim();
-  n->set_frame(a.nondim.frame == hfm::HmbNondimFrame::kEarthFixed ? v1::NONDIM_FRAME_EARTH_FIXED
+  n->set_frame(a.nondim.frame == common::HmbNondimFrame::kEarthFixed ? v1::NONDIM_FRAME_EARTH_FIXED
                                                                    : v1::NONDIM_FRAME_WIND_TUNNEL);
   n->set_length_ref_m(a.nondim.length);
   n->set_velocity_ref_m_per_s(a.nondim.velocity);
@@ -186,8 +186,8 @@ SessionAgreement ReadAgreement(const v1::Hello& h) {
   a.dt = h.dt_s();
   if (!h.has_nondim()) throw ProtocolError("coupling: Hello.nondim is missing");
   const auto& n = h.nondim();
-  if (n.frame() == v1::NONDIM_FRAME_EARTH_FIXED) a.nondim.frame = hfm::HmbNondimFrame::kEarthFixed;
-  else if (n.frame() == v1::NONDIM_FRAME_WIND_TUNNEL) a.nondim.frame = hfm::HmbNondimFrame::kWindTunnel;
+  if (n.frame() == v1::NONDIM_FRAME_EARTH_FIXED) a.nondim.frame = common::HmbNondimFrame::kEarthFixed;
+  else if (n.frame() == v1::NONDIM_FRAME_WIND_TUNNEL) a.nondim.frame = common::HmbNondimFrame::kWindTunnel;
   else throw ProtocolError("coupling: Hello.nondim.frame is unspecified; set EARTH_FIXED or WIND_TUNNEL");
   a.nondim.length = n.length_ref_m();
   a.nondim.velocity = n.velocity_ref_m_per_s();
@@ -196,7 +196,7 @@ SessionAgreement ReadAgreement(const v1::Hello& h) {
   a.nondim.tip_speed = n.tip_speed_m_per_s();
   try {
     a.nondim.Validate();
-  } catch (const hfm::InputError& e) {
+  } catch (const common::InputError& e) {
     throw ProtocolError(std::string("coupling: Hello.nondim invalid: ") + e.what());
   }
   if (!h.has_grid_frame()) throw ProtocolError("coupling: Hello.grid_frame is missing");
@@ -205,7 +205,7 @@ SessionAgreement ReadAgreement(const v1::Hello& h) {
                                  "Hello.grid_frame.p_ego_e_m");
   try {
     a.grid_frame.Validate();
-  } catch (const hfm::InputError& e) {
+  } catch (const common::InputError& e) {
     throw ProtocolError(std::string("coupling: Hello.grid_frame invalid: ") + e.what());
   }
   for (const auto& c : h.components()) a.components.push_back(c.name());
@@ -228,7 +228,7 @@ std::vector<v1::Difference> CompareAgreements(const SessionAgreement& c, const S
   if (c.aircraft_hash != s.aircraft_hash) add("aircraft_hash", c.aircraft_hash, s.aircraft_hash);
   num("dt_s", c.dt, s.dt);
   if (c.nondim.frame != s.nondim.frame)
-    add("nondim.frame", hfm::ToString(c.nondim.frame), hfm::ToString(s.nondim.frame));
+    add("nondim.frame", common::ToString(c.nondim.frame), common::ToString(s.nondim.frame));
   num("nondim.length_ref_m", c.nondim.length, s.nondim.length);
   num("nondim.velocity_ref_m_per_s", c.nondim.velocity, s.nondim.velocity);
   num("nondim.density_ref_kg_per_m3", c.nondim.density, s.nondim.density);
@@ -498,7 +498,7 @@ ComponentLoad ToBodyLoad(const WireLoad& w, const RigidBodyState& b, const Sessi
   c.F_Bcm_B = VectorToB(F, w.frame, R_EB, a);
   const Eigen::Vector3d M_p_B = VectorToB(M, w.frame, R_EB, a);
   const Eigen::Vector3d p_B = PointToB(p, w.frame, b, R_EB, a);
-  c.M_Bcm_B = hfm::ShiftMoment(M_p_B, c.F_Bcm_B, p_B, Eigen::Vector3d::Zero());
+  c.M_Bcm_B = common::ShiftMoment(M_p_B, c.F_Bcm_B, p_B, Eigen::Vector3d::Zero());
   return c;
 }
 

@@ -1,7 +1,7 @@
 // Codec layer: C++ structs (coupling/types.h) <-> coupling.v1 Envelopes, with validation of
 // every incoming message (parse errors, version, missing fields, NaN/Inf in any physical
 // field) and the SI/HFM-frame <-> wire-frame/HMB-non-dimensional conversions, all done with
-// hfm/core/hmb_nondim.h.
+// common/hmb_nondim.h.
 #pragma once
 
 #include <string>

@@ -1,26 +1,26 @@
-// Errors of the coupling bridge. Policy (hfm/core/error.h): a bad or missing message from the
-// peer is bad input -> coupling::ProtocolError (an hfm::InputError); a peer that died, hung
+// Errors of the coupling bridge. Policy (common/error.h): a bad or missing message from the
+// peer is bad input -> coupling::ProtocolError (an common::InputError); a peer that died, hung
 // or went silent -> coupling::PeerLostError; calls out of order -> std::logic_error.
 // Every message says what happened and how to fix it.
 #pragma once
 
 #include <string>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace coupling {
 
 /// The peer sent something invalid (garbage, wrong version, missing field, NaN, out of
 /// order) or refused the handshake.
-class ProtocolError : public hfm::InputError {
+class ProtocolError : public common::InputError {
  public:
-  using hfm::InputError::InputError;
+  using common::InputError::InputError;
 };
 
 /// The peer disconnected, hung (no heartbeat) or missed a deadline.
-class PeerLostError : public hfm::InputError {
+class PeerLostError : public common::InputError {
  public:
-  using hfm::InputError::InputError;
+  using common::InputError::InputError;
 };
 
 }  // namespace coupling

@@ -9,12 +9,12 @@
 namespace coupling {
 
 SessionAgreement MakeAgreement(const hfm::vehicle::Helicopter& heli, const hfm::vehicle::Environment& env,
-                               double azimuth_step) {
+                               const hfm::sim::AzimuthStep& azimuth_step) {
   SessionAgreement a;
   a.dt = hfm::sim::CalcTimeStep(heli, azimuth_step);
   const auto& mr = heli.main_rotor().config();
-  a.nondim = hfm::MakeHmbEarthFixedReference(mr.radius, mr.rotor_speed, 1.225);
-  a.grid_frame = hfm::MakeHmbGridFrameZUp();
+  a.nondim = common::MakeHmbEarthFixedReference(mr.radius, mr.rotor_speed, 1.225);
+  a.grid_frame = common::MakeHmbGridFrameZUp();
   a.components = heli.component_names();
   char env_text[256];
   std::snprintf(env_text, sizeof env_text, "env %a %a %a %a %a %a", env.ground_altitude, env.temperature_offset,
@@ -35,7 +35,7 @@ void AddRotor(const hfm::rotor::BladeElementRotor& rotor, const char* name, int 
   r.azimuth = x[offset];
   r.shaft_speed = c.rotor_speed;
   for (int b = 0; b < c.num_blades; ++b) {
-    const double psi = r.azimuth + 2.0 * hfm::kPi * b / c.num_blades;
+    const double psi = r.azimuth + 2.0 * common::kPi * b / c.num_blades;
     r.blade_pitch.push_back(theta_0 + theta_1c * std::cos(psi) + theta_1s * std::sin(psi));
     r.blade_flap.push_back(x[offset + rotor.beta_index(b)]);
     r.blade_flap_rate.push_back(x[offset + rotor.betaDt_index(b)]);
@@ -95,7 +95,7 @@ void ReadModelInputs(const hfm::vehicle::Helicopter& heli, const StepInput& in, 
 }
 
 RemoteLoadsSource::RemoteLoadsSource(const hfm::vehicle::Helicopter& helicopter, const hfm::vehicle::Environment& env,
-                                     double azimuth_step, ClientConfig cfg)
+                                     const hfm::sim::AzimuthStep& azimuth_step, ClientConfig cfg)
     : helicopter_(helicopter) {
   if (cfg.agreement.components.empty()) cfg.agreement = MakeAgreement(helicopter, env, azimuth_step);
   session_ = std::make_unique<ClientSession>(std::move(cfg));

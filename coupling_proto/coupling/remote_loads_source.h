@@ -14,6 +14,7 @@
 
 #include "coupling/client_session.h"
 #include "hfm/loads/loads_source.h"
+#include "hfm/sim/azimuth_step.h"
 #include "hfm/vehicle/helicopter.h"
 
 namespace coupling {
@@ -23,7 +24,7 @@ namespace coupling {
 /// density), the z-up grid frame at E's origin, the helicopter's components, and a hash of
 /// the aircraft definition (config().definition_hash) together with the environment.
 SessionAgreement MakeAgreement(const hfm::vehicle::Helicopter& helicopter,
-                               const hfm::vehicle::Environment& env, double azimuth_step);
+                               const hfm::vehicle::Environment& env, const hfm::sim::AzimuthStep& azimuth_step);
 
 /// The StepInput for the state x and controls u of the helicopter: rigid body, per-rotor
 /// azimuth, shaft speed, blade pitch (collective + cyclic at each blade's azimuth) and flap;
@@ -41,7 +42,7 @@ class RemoteLoadsSource final : public hfm::loads::LoadsSource {
   /// Connects and performs the handshake with cfg.agreement = MakeAgreement(...) unless the
   /// caller already set one. Throws like ClientSession::Connect().
   RemoteLoadsSource(const hfm::vehicle::Helicopter& helicopter, const hfm::vehicle::Environment& env,
-                    double azimuth_step, ClientConfig cfg);
+                    const hfm::sim::AzimuthStep& azimuth_step, ClientConfig cfg);
 
   /// One round trip. @pre session().state() == kReady; request.x and request.u set.
   hfm::loads::AircraftLoads CalcLoads(const hfm::loads::LoadsRequest& request) override;

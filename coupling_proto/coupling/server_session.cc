@@ -398,7 +398,7 @@ ServerExit ServerSession::Run(StepHandler& handler) {
         }
         try {
           handler.ReadCheckpoint(c.tag(), c.step_index(), c.time_s());
-        } catch (const hfm::InputError& e) {
+        } catch (const common::InputError& e) {
           ReplyError(owner_, env.seq(), std::string("cannot restart from checkpoint '") + c.tag() + "': " + e.what(), true);
           break;
         }

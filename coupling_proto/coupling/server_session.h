@@ -103,7 +103,7 @@ class StepWorker;  // server_session.cc: the thread that runs StepHandler::CalcS
 
 class ServerSession {
  public:
-  /// Binds the endpoint (throws hfm::InputError naming it if that fails).
+  /// Binds the endpoint (throws common::InputError naming it if that fails).
   explicit ServerSession(ServerConfig cfg);
   ~ServerSession();
   /// The bound endpoint, e.g. "tcp://127.0.0.1:40123" after a "*" bind.

@@ -4,7 +4,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace coupling {
 namespace {
@@ -17,7 +17,7 @@ Transport::Transport(Role role, const std::string& endpoint, const TransportConf
       sock_(ctx_, role == Role::kDealerConnect ? zmq::socket_type::dealer : zmq::socket_type::router),
       monitor_(ctx_, zmq::socket_type::pair) {
   if (endpoint.rfind("tcp://", 0) != 0 && endpoint.rfind("ipc://", 0) != 0)
-    throw hfm::InputError("coupling: endpoint '" + endpoint +
+    throw common::InputError("coupling: endpoint '" + endpoint +
                           "' is not supported; use tcp://HOST:PORT or ipc:///PATH");
   sock_.set(zmq::sockopt::linger, cfg.linger_ms);
   sock_.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(cfg.max_message_bytes));
@@ -46,7 +46,7 @@ Transport::Transport(Role role, const std::string& endpoint, const TransportConf
       endpoint_ = sock_.get(zmq::sockopt::last_endpoint);
     }
   } catch (const zmq::error_t& e) {
-    throw hfm::InputError("coupling: cannot " +
+    throw common::InputError("coupling: cannot " +
                           std::string(role == Role::kDealerConnect ? "connect to" : "bind") +
                           " endpoint '" + endpoint + "': " + e.what() +
                           (role == Role::kRouterBind ? " (is another server already using it?)" : ""));

@@ -43,7 +43,7 @@ struct Polled {
 class Transport {
  public:
   enum class Role { kDealerConnect, kRouterBind };
-  /// @pre endpoint is tcp://... or ipc://...; bind errors throw hfm::InputError naming it.
+  /// @pre endpoint is tcp://... or ipc://...; bind errors throw common::InputError naming it.
   /// routing_id (DEALER only): stable identity, so that a reconnect keeps the session.
   Transport(Role role, const std::string& endpoint, const TransportConfig& cfg,
             const std::string& routing_id = {});

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/hmb_nondim.h"
+#include "common/hmb_nondim.h"
 
 namespace coupling {
 
@@ -19,8 +19,8 @@ inline constexpr uint32_t kProtocolVersion = 1;
 /// Everything client and server must agree on; compared field by field in the handshake.
 struct SessionAgreement {
   double dt{};                           ///< Coupling time step [s].
-  hfm::HmbReference nondim;              ///< HMB reference values used on the wire.
-  hfm::HmbGridFrame grid_frame;          ///< Pose X_EG of the CFD grid frame.
+  common::HmbReference nondim;              ///< HMB reference values used on the wire.
+  common::HmbGridFrame grid_frame;          ///< Pose X_EG of the CFD grid frame.
   std::vector<std::string> components;   ///< Components with loads in every reply.
   std::string aircraft_hash;             ///< Digest of the aircraft definition.
 };

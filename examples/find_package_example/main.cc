@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/vehicle/helicopter.h"
 
 int main(int argc, char** argv) {
@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     const hfm::vehicle::Environment env;
     const Eigen::VectorXd x = h.MakeInitialState(Eigen::Vector3d::Zero(), 0.0, 0.0, 0.0, env);
     Eigen::VectorXd u(hfm::vehicle::kNumControls);
-    u << hfm::DegToRad(14.0), 0.0, 0.0, hfm::DegToRad(10.0);
+    u << common::DegToRad(14.0), 0.0, 0.0, common::DegToRad(10.0);
     Eigen::VectorXd xDt;
     hfm::vehicle::Evaluation ev;
     h.CalcStateDerivatives(env, x, u, &xDt, &ev);

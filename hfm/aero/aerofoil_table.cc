@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
+#include "common/error.h"
+#include "common/units.h"
 
 namespace hfm::aero {
 
@@ -62,7 +62,7 @@ std::string FormatNumber(double x) {
 
 std::vector<std::string> ReadLines(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open aerofoil table file for reading");
+  if (!in) throw common::InputError(path + ": cannot open aerofoil table file for reading");
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {
@@ -118,7 +118,7 @@ std::vector<Token> TokeniseC81Line(const std::string& path, int line_no, const s
     if (digits == 0 || !ends_cleanly) {
       size_t end = start;
       while (end < n && !std::isspace(static_cast<unsigned char>(line[end]))) ++end;
-      throw InputError(path + ":" + std::to_string(line_no) + ": column " +
+      throw common::InputError(path + ":" + std::to_string(line_no) + ": column " +
                        std::to_string(start + 1) + ": found '" + line.substr(start, end - start) +
                        "', expected a number (C81 fields are numbers of up to 7 characters)");
     }
@@ -141,7 +141,7 @@ class C81Reader {
       : path_(std::move(path)), lines_(std::move(lines)) {}
 
   AerofoilTable Read() {
-    if (lines_.empty()) throw InputError(path_ + ": empty file, expected a C81 header line");
+    if (lines_.empty()) throw common::InputError(path_ + ": empty file, expected a C81 header line");
     const std::string& header = lines_[0];
     std::string name = header.substr(0, std::min<size_t>(30, header.size()));
     while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
@@ -158,7 +158,7 @@ class C81Reader {
     const C81Grid cm = ReadGrid("cm", counts[4], counts[5], "MM", "NM");
     for (size_t k = next_; k < lines_.size(); ++k) {
       if (!IsBlank(lines_[k]))
-        throw InputError(Where(static_cast<int>(k) + 1) + "found '" + Trim(lines_[k]) +
+        throw common::InputError(Where(static_cast<int>(k) + 1) + "found '" + Trim(lines_[k]) +
                          "' after the cm table, expected the end of the file (the header declares "
                          "NM=" + std::to_string(counts[5]) + " cm alpha rows)");
     }
@@ -185,7 +185,7 @@ class C81Reader {
       else if (c != ' ' || !digits.empty()) ok = false;
     }
     if (!ok || digits.empty() || std::stoi(digits) < 1)
-      throw InputError(Where(1) + "header " + key + " (columns " + std::to_string(column) + "-" +
+      throw common::InputError(Where(1) + "header " + key + " (columns " + std::to_string(column) + "-" +
                        std::to_string(column + 1) + "): found '" + field +
                        "', expected a positive 2-digit integer count (header format "
                        "NAME(A30) ML NL MD ND MM NM, 2 columns each)");
@@ -201,7 +201,7 @@ class C81Reader {
   std::vector<double> ReadRow(int count, bool mach_row, const std::string& what,
                               const std::string& expected, int* first_line) {
     if (next_ >= lines_.size())
-      throw InputError(path_ + ": file ends after line " + std::to_string(lines_.size()) +
+      throw common::InputError(path_ + ": file ends after line " + std::to_string(lines_.size()) +
                        ", expected " + what + " (" + expected + ")");
     *first_line = static_cast<int>(next_) + 1;
     std::vector<double> values;
@@ -210,14 +210,14 @@ class C81Reader {
       const int line_no = static_cast<int>(next_) + 1;
       const std::string& line = lines_[next_];
       if (!first && !AlphaFieldBlank(line)) {
-        throw InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
+        throw common::InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
                          " values, expected " + expected + "; the next line " +
                          std::to_string(line_no) +
                          " starts a new row (a continuation line must leave columns 1-7 blank)");
       }
       std::vector<Token> tokens = TokeniseC81Line(path_, line_no, line);
       if (first && !mach_row && (tokens.empty() || tokens[0].column > kC81FieldWidth)) {
-        throw InputError(Where(line_no) + "found '" + Trim(line) + "' for " + what +
+        throw common::InputError(Where(line_no) + "found '" + Trim(line) + "' for " + what +
                          ", expected an alpha value [deg] in columns 1-7 followed by the "
                          "coefficient values (" + expected + ")");
       }
@@ -229,7 +229,7 @@ class C81Reader {
       first = false;
       if (static_cast<int>(values.size()) >= count) break;
       if (next_ >= lines_.size() || IsBlank(lines_[next_]) || !AlphaFieldBlank(lines_[next_]))
-        throw InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
+        throw common::InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
                          " values, expected " + expected +
                          (next_ < lines_.size() && !IsBlank(lines_[next_])
                               ? "; the next line " + std::to_string(next_ + 1) +
@@ -238,7 +238,7 @@ class C81Reader {
                               : std::string()));
     }
     if (static_cast<int>(values.size()) != count)
-      throw InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
+      throw common::InputError(Where(*first_line) + what + " has " + std::to_string(values.size()) +
                        " values, expected " + expected);
     return values;
   }
@@ -252,7 +252,7 @@ class C81Reader {
     g.mach = ReadRow(num_mach, true, coef + " Mach row", mach_expected, &mach_line);
     for (int j = 1; j < num_mach; ++j) {
       if (!(g.mach[static_cast<size_t>(j)] > g.mach[static_cast<size_t>(j) - 1]))
-        throw InputError(Where(mach_line) + coef + " Mach row: value " + std::to_string(j + 1) +
+        throw common::InputError(Where(mach_line) + coef + " Mach row: value " + std::to_string(j + 1) +
                          " (" + FormatNumber(g.mach[static_cast<size_t>(j)]) +
                          ") does not exceed the previous one (" +
                          FormatNumber(g.mach[static_cast<size_t>(j) - 1]) +
@@ -267,7 +267,7 @@ class C81Reader {
                                "=" + std::to_string(num_alpha);
       const std::vector<double> row = ReadRow(num_mach + 1, false, what, row_expected, &line_no);
       if (!g.alpha_deg.empty() && !(row[0] > g.alpha_deg.back()))
-        throw InputError(Where(line_no) + coef + " alpha " + FormatNumber(row[0]) +
+        throw common::InputError(Where(line_no) + coef + " alpha " + FormatNumber(row[0]) +
                          " deg does not exceed the previous alpha " +
                          FormatNumber(g.alpha_deg.back()) + " deg (line " +
                          std::to_string(g.alpha_line.back()) +
@@ -278,7 +278,7 @@ class C81Reader {
     }
     constexpr double kTol = 1e-9;
     if (std::abs(g.alpha_deg.front() + 180.0) > kTol || std::abs(g.alpha_deg.back() - 180.0) > kTol)
-      throw InputError(Where(g.alpha_line.front()) + coef + " alpha runs from " +
+      throw common::InputError(Where(g.alpha_line.front()) + coef + " alpha runs from " +
                        FormatNumber(g.alpha_deg.front()) + " to " +
                        FormatNumber(g.alpha_deg.back()) + " deg (lines " +
                        std::to_string(g.alpha_line.front()) + "-" +
@@ -291,7 +291,7 @@ class C81Reader {
     for (size_t j = 0; j < nm; ++j) {
       const double a = g.values[j], b = g.values[last * nm + j];
       if (std::abs(a - b) > kTol)
-        throw InputError(Where(g.alpha_line.back()) + coef + " at 180 deg, Mach " +
+        throw common::InputError(Where(g.alpha_line.back()) + coef + " at 180 deg, Mach " +
                          FormatNumber(g.mach[j]) + " is " + FormatNumber(b) +
                          ", expected the value at -180 deg (" + FormatNumber(a) + ", line " +
                          std::to_string(g.alpha_line.front()) + "): the table is periodic");
@@ -301,9 +301,9 @@ class C81Reader {
 
   static CoefficientGrid ToGrid(const C81Grid& g) {
     std::vector<double> alpha(g.alpha_deg.size());
-    for (size_t i = 0; i < alpha.size(); ++i) alpha[i] = DegToRad(g.alpha_deg[i]);
-    alpha.front() = -kPi;
-    alpha.back() = kPi;
+    for (size_t i = 0; i < alpha.size(); ++i) alpha[i] = common::DegToRad(g.alpha_deg[i]);
+    alpha.front() = -common::kPi;
+    alpha.back() = common::kPi;
     return CoefficientGrid(std::move(alpha), g.mach, g.values);
   }
 
@@ -412,7 +412,7 @@ AerofoilTable::AerofoilTable(std::string name, SecondAxis second_axis, Coefficie
       cm_(std::move(cm)) {
   auto check = [](const CoefficientGrid& g, const char* what) {
     if (g.empty()) throw std::invalid_argument(std::string("AerofoilTable: empty ") + what + " grid");
-    if (g.alpha(0) != -kPi || g.alpha(g.num_alpha() - 1) != kPi)
+    if (g.alpha(0) != -common::kPi || g.alpha(g.num_alpha() - 1) != common::kPi)
       throw std::invalid_argument(std::string("AerofoilTable: ") + what +
                                   " alpha nodes must run from exactly -pi to pi");
   };
@@ -450,11 +450,11 @@ AerofoilTable AerofoilTable::FromSheldahlKlimasCsv(const std::string& path) {
   size_t k = 0;
   while (k < lines.size() && (IsBlank(lines[k]) || TrimCopy(lines[k])[0] == '#')) ++k;
   if (k == lines.size())
-    throw InputError(path + ": no header line, expected 'alpha_deg,cl_re<Re>...,cd_re<Re>...'");
+    throw common::InputError(path + ": no header line, expected 'alpha_deg,cl_re<Re>...,cd_re<Re>...'");
   const std::vector<std::string> header = SplitCsv(lines[k]);
   const size_t num_columns = header.size();
   if (num_columns < 3 || num_columns % 2 == 0 || TrimCopy(header[0]) != "alpha_deg")
-    throw InputError(where(k) + "header '" + lines[k] +
+    throw common::InputError(where(k) + "header '" + lines[k] +
                      "': expected 'alpha_deg' followed by equal numbers of cl_re<Re> and cd_re<Re> "
                      "columns");
   const size_t num_re = (num_columns - 1) / 2;
@@ -465,16 +465,16 @@ AerofoilTable AerofoilTable::FromSheldahlKlimasCsv(const std::string& path) {
     const std::string col = TrimCopy(header[c]);
     double re = 0.0;
     if (col.rfind(prefix, 0) != 0 || !ParseDouble(col.substr(prefix.size()), &re) || re <= 0.0)
-      throw InputError(where(k) + "header column " + std::to_string(c + 1) + " is '" + col +
+      throw common::InputError(where(k) + "header column " + std::to_string(c + 1) + " is '" + col +
                        "', expected '" + prefix + "<Reynolds number>'");
     const size_t j = is_cl ? c - 1 : c - 1 - num_re;
     if (is_cl) {
       reynolds[j] = re;
       if (j > 0 && !(re > reynolds[j - 1]))
-        throw InputError(where(k) + "header column '" + col +
+        throw common::InputError(where(k) + "header column '" + col +
                          "': Reynolds numbers must be strictly increasing");
     } else if (re != reynolds[j]) {
-      throw InputError(where(k) + "header column '" + col + "' expected Reynolds number " +
+      throw common::InputError(where(k) + "header column '" + col + "' expected Reynolds number " +
                        FormatNumber(reynolds[j]) + " to match column '" + TrimCopy(header[j + 1]) +
                        "'");
     }
@@ -485,16 +485,16 @@ AerofoilTable AerofoilTable::FromSheldahlKlimasCsv(const std::string& path) {
     if (IsBlank(lines[k]) || TrimCopy(lines[k])[0] == '#') continue;
     const std::vector<std::string> f = SplitCsv(lines[k]);
     if (f.size() != num_columns)
-      throw InputError(where(k) + "found " + std::to_string(f.size()) + " columns, expected " +
+      throw common::InputError(where(k) + "found " + std::to_string(f.size()) + " columns, expected " +
                        std::to_string(num_columns) + " as in the header");
     std::vector<double> v(num_columns);
     for (size_t c = 0; c < num_columns; ++c) {
       if (!ParseDouble(f[c], &v[c]))
-        throw InputError(where(k) + "column " + std::to_string(c + 1) + " ('" +
+        throw common::InputError(where(k) + "column " + std::to_string(c + 1) + " ('" +
                          TrimCopy(header[c]) + "'): found '" + f[c] + "', expected a number");
     }
     if (!alpha_deg.empty() && !(v[0] > alpha_deg.back()))
-      throw InputError(where(k) + "alpha_deg " + FormatNumber(v[0]) +
+      throw common::InputError(where(k) + "alpha_deg " + FormatNumber(v[0]) +
                        " does not exceed the previous " + FormatNumber(alpha_deg.back()) +
                        ", expected strictly increasing alpha");
     alpha_deg.push_back(v[0]);
@@ -503,19 +503,19 @@ AerofoilTable AerofoilTable::FromSheldahlKlimasCsv(const std::string& path) {
     cd.insert(cd.end(), v.begin() + 1 + static_cast<long>(num_re), v.end());
   }
   if (alpha_deg.size() < 2 || alpha_deg.front() != 0.0 || alpha_deg.back() != 360.0)
-    throw InputError(path + ": alpha_deg runs from " +
+    throw common::InputError(path + ": alpha_deg runs from " +
                      (alpha_deg.empty() ? std::string("(no rows)")
                                         : FormatNumber(alpha_deg.front()) + " to " +
                                               FormatNumber(alpha_deg.back())) +
                      ", expected 0 to 360 deg");
   const auto it180 = std::find(alpha_deg.begin(), alpha_deg.end(), 180.0);
   if (it180 == alpha_deg.end())
-    throw InputError(path + ": no row at alpha_deg = 180, expected one (the table is mapped onto "
+    throw common::InputError(path + ": no row at alpha_deg = 180, expected one (the table is mapped onto "
                      "-180..180 deg)");
   const size_t last = alpha_deg.size() - 1;
   for (size_t j = 0; j < num_re; ++j) {
     if (cl[j] != cl[last * num_re + j] || cd[j] != cd[last * num_re + j])
-      throw InputError(where(row_line[last]) + "values at 360 deg differ from those at 0 deg (line " +
+      throw common::InputError(where(row_line[last]) + "values at 360 deg differ from those at 0 deg (line " +
                        std::to_string(row_line[0] + 1) + "), expected a periodic table");
   }
   // Map 0..360 onto -180..180: rows above 180 deg move down by 360; the 180 row also serves
@@ -529,14 +529,14 @@ AerofoilTable AerofoilTable::FromSheldahlKlimasCsv(const std::string& path) {
   for (size_t r = 0; r < order.size(); ++r) {
     const size_t i = order[r];
     const double a_deg = (r == 0) ? -180.0 : (i > i180 ? alpha_deg[i] - 360.0 : alpha_deg[i]);
-    alpha[r] = DegToRad(a_deg);
+    alpha[r] = common::DegToRad(a_deg);
     cl_out.insert(cl_out.end(), cl.begin() + static_cast<long>(i * num_re),
                   cl.begin() + static_cast<long>((i + 1) * num_re));
     cd_out.insert(cd_out.end(), cd.begin() + static_cast<long>(i * num_re),
                   cd.begin() + static_cast<long>((i + 1) * num_re));
   }
-  alpha.front() = -kPi;
-  alpha.back() = kPi;
+  alpha.front() = -common::kPi;
+  alpha.back() = common::kPi;
   std::string name = path.substr(path.find_last_of('/') + 1);
   return AerofoilTable(name, SecondAxis::kReynolds, CoefficientGrid(alpha, reynolds, cl_out),
                        CoefficientGrid(alpha, reynolds, cd_out), CoefficientGrid());

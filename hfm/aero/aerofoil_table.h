@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::aero {
 
@@ -205,7 +205,7 @@ class LiftDragGrid {
 
 class AerofoilTable {
  public:
-  /// Reads a C81 table. Throws hfm::InputError naming the file, the line, what was found and
+  /// Reads a C81 table. Throws common::InputError naming the file, the line, what was found and
   /// what was expected, for: a header whose counts are missing or not 2-digit integers, rows
   /// whose number of values disagrees with the header counts, non-numeric fields, Mach or alpha
   /// not strictly increasing, alpha not running from -180 to +180 deg, values at -180 and +180
@@ -222,7 +222,7 @@ class AerofoilTable {
 
   /// Reads a Sheldahl-Klimas style CSV: '#' comment lines, a header
   /// `alpha_deg,cl_re<Re>...,cd_re<Re>...` (the same increasing Reynolds numbers for cl and
-  /// cd), then rows over alpha 0..360 deg. cm is zero. Throws hfm::InputError on malformed
+  /// cd), then rows over alpha 0..360 deg. cm is zero. Throws common::InputError on malformed
   /// input, naming file, line, column, value and what was expected.
   static AerofoilTable FromSheldahlKlimasCsv(const std::string& path);
 
@@ -262,10 +262,10 @@ class AerofoilTable {
  private:
   /// alpha wrapped to [-pi, pi).
   static double WrapAlpha(double alpha) {
-    if (alpha >= -kPi && alpha < kPi) return alpha;
-    double a = alpha - 2.0 * kPi * std::floor((alpha + kPi) / (2.0 * kPi));
-    if (a >= kPi) a -= 2.0 * kPi;
-    if (a < -kPi) a = -kPi;
+    if (alpha >= -common::kPi && alpha < common::kPi) return alpha;
+    double a = alpha - 2.0 * common::kPi * std::floor((alpha + common::kPi) / (2.0 * common::kPi));
+    if (a >= common::kPi) a -= 2.0 * common::kPi;
+    if (a < -common::kPi) a = -common::kPi;
     return a;
   }
   [[noreturn]] void ThrowNotFinite() const;

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::airframe {
 
@@ -18,7 +18,7 @@ void LiftingSurfaceConfig::Validate() const {
     throw std::invalid_argument(os.str());
   };
   require(area > 0.0, "area", area, "> 0 m^2");
-  require(lift_curve_slope > 0.0 && lift_curve_slope < 2.0 * kPi, "lift_curve_slope",
+  require(lift_curve_slope > 0.0 && lift_curve_slope < 2.0 * common::kPi, "lift_curve_slope",
           lift_curve_slope, "in (0, 2 pi) 1/rad");
   require(zero_lift_drag >= 0.0, "zero_lift_drag", zero_lift_drag, ">= 0");
   require(aspect_ratio > 0.0, "aspect_ratio", aspect_ratio, "> 0");
@@ -40,7 +40,7 @@ void LiftingSurface::CalcCoefficients(double alpha, double* C_L, double* C_D) co
   const double sa = std::sin(alpha), ca = std::cos(alpha);
   *C_L = config_.lift_curve_slope * sa * ca;
   *C_D = config_.zero_lift_drag +
-         (*C_L) * (*C_L) / (kPi * config_.aspect_ratio * config_.oswald_efficiency) +
+         (*C_L) * (*C_L) / (common::kPi * config_.aspect_ratio * config_.oswald_efficiency) +
          2.0 * sa * sa;
 }
 

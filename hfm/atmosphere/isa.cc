@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::atmosphere {
 
@@ -29,7 +29,7 @@ AtmosphereState CalcIsa(double altitude_m_geopotential, double temperature_offse
   }
   // g_0 / (R L) and the tropopause state follow from the defining constants (ISO 2533 eq. for
   // a layer with non-zero gradient: p = p_b (T / T_b)^(-g_0 / (R L))).
-  const double exponent = -kStandardGravity / (kSpecificGasConstantAir * kTroposphereLapseRate);
+  const double exponent = -common::kStandardGravity / (kSpecificGasConstantAir * kTroposphereLapseRate);
   const double T_tropopause = kSeaLevelTemperature + kTroposphereLapseRate * kTropopauseAltitude;
   double T_standard, p;
   if (h <= kTropopauseAltitude) {
@@ -40,7 +40,7 @@ AtmosphereState CalcIsa(double altitude_m_geopotential, double temperature_offse
     const double p_tropopause =
         kSeaLevelPressure * std::pow(T_tropopause / kSeaLevelTemperature, exponent);
     T_standard = T_tropopause;
-    p = p_tropopause * std::exp(-kStandardGravity * (h - kTropopauseAltitude) /
+    p = p_tropopause * std::exp(-common::kStandardGravity * (h - kTropopauseAltitude) /
                                 (kSpecificGasConstantAir * T_tropopause));
   }
   AtmosphereState s;

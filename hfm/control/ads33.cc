@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "hfm/control/pi_augmentation.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::control::ads33 {
 namespace {
@@ -21,7 +21,7 @@ bool IsTime(Quantity q) { return q == Quantity::kCompletionTime; }
 std::string Value(double v, Quantity q) {
   std::ostringstream os;
   os.precision(3);
-  if (IsAngle(q)) os << std::fixed << RadToDeg(v) << " deg";
+  if (IsAngle(q)) os << std::fixed << common::RadToDeg(v) << " deg";
   else if (IsTime(q)) os << std::fixed << v << " s";
   else os << std::fixed << v << " m";
   return os.str();

@@ -1,4 +1,4 @@
-#include "hfm/core/finite.h"
+#include "common/finite.h"
 #include "hfm/control/care.h"
 
 #include <algorithm>
@@ -13,7 +13,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hfm::control {
 namespace {
@@ -36,10 +36,10 @@ void CheckSize(const char* name, const MatrixXd& M, Eigen::Index rows, Eigen::In
   }
 }
 
-using hfm::AllFinite;
+using common::AllFinite;
 
 void CheckFinite(const char* name, const MatrixXd& M) {
-  if (!AllFinite(M))
+  if (!common::AllFinite(M))
     throw std::invalid_argument(std::string("SolveCare: ") + name + " has non-finite entries");
 }
 
@@ -240,7 +240,7 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
     }
     if (lambda.real() < 0) stable.push_back(k);
   }
-  HFM_ASSERT(static_cast<Eigen::Index>(stable.size()) == n);
+  COMMON_ASSERT(static_cast<Eigen::Index>(stable.size()) == n);
   MatrixXcd X(2 * n, n);
   for (Eigen::Index k = 0; k < n; ++k) X.col(k) = h_eig.eigenvectors().col(stable[k]);
   const MatrixXcd X1 = X.topRows(n);
@@ -257,7 +257,7 @@ CareResult SolveCare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
     return (A.transpose() * X + X * A - X * G * X + Q).norm();
   };
   CareResult result;
-  double res = AllFinite(P) ? residual(P) : std::numeric_limits<double>::infinity();
+  double res = common::AllFinite(P) ? residual(P) : std::numeric_limits<double>::infinity();
   result.hamiltonian_residual = res / q_ref;
 
   // --- Newton-Kleinman refinement; each step needs a stabilising current P.

@@ -1,4 +1,4 @@
-#include "hfm/core/finite.h"
+#include "common/finite.h"
 #include "hfm/control/gain_schedule.h"
 
 #include <algorithm>
@@ -8,14 +8,14 @@
 #include <stdexcept>
 
 #include "hfm/control/lqr.h"
-#include "hfm/io/config_file.h"
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/config_file.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
 namespace hfm::control {
 namespace {
 
-using hfm::AllFinite;
+using common::AllFinite;
 
 std::vector<std::string> Names(const VectorLayout& l) {
   std::vector<std::string> out;
@@ -35,7 +35,7 @@ std::string Quote(const std::string& s) {
 template <typename V>
 std::string List(const V& v) {
   std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + io::FormatDouble(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + common::FormatDouble(v(i));
   return out + "]";
 }
 
@@ -56,13 +56,13 @@ GainSchedule::GainSchedule(VectorLayout states, VectorLayout controls,
           std::to_string(m) + ", K " + std::to_string(m) + "x" + std::to_string(n) + "; got " +
           std::to_string(p.trim_state.size()) + ", " + std::to_string(p.trim_controls.size()) +
           ", " + std::to_string(p.K.rows()) + "x" + std::to_string(p.K.cols()));
-    if (!std::isfinite(p.forward_speed) || !AllFinite(p.trim_state) ||
-        !AllFinite(p.trim_controls) || !AllFinite(p.K))
+    if (!std::isfinite(p.forward_speed) || !common::AllFinite(p.trim_state) ||
+        !common::AllFinite(p.trim_controls) || !common::AllFinite(p.K))
       throw std::invalid_argument(where + " has non-finite values");
     if (i > 0 && !(p.forward_speed > points_[i - 1].forward_speed))
-      throw std::invalid_argument(where + ": forward speed " + io::FormatDouble(p.forward_speed) +
+      throw std::invalid_argument(where + ": forward speed " + common::FormatDouble(p.forward_speed) +
                                   " m/s must be greater than the previous point's " +
-                                  io::FormatDouble(points_[i - 1].forward_speed) + " m/s");
+                                  common::FormatDouble(points_[i - 1].forward_speed) + " m/s");
   }
 }
 
@@ -102,7 +102,7 @@ GainSchedule CalcGainSchedule(const std::vector<linear::LinearModel>& models,
     if (lqr.status != CareStatus::kSuccess)
       throw std::invalid_argument(where + ": LQR design inaccurate: " + lqr.diagnostics);
     GainSchedulePoint p;
-    p.label = model.description().empty() ? "V" + io::FormatDouble(*V) : model.description();
+    p.label = model.description().empty() ? "V" + common::FormatDouble(*V) : model.description();
     p.forward_speed = *V;
     p.trim_state = model.trim().state;
     p.trim_controls = model.trim().controls;
@@ -115,7 +115,7 @@ GainSchedule CalcGainSchedule(const std::vector<linear::LinearModel>& models,
 }
 
 GainSchedule ParseGainScheduleConfig(const std::string& text, const std::string& source_name) {
-  const auto doc = io::ConfigDocument::ParseString(text, source_name);
+  const auto doc = common::ConfigDocument::ParseString(text, source_name);
   const auto& head = doc.Section("gain_schedule");
   head.GetEnum("format", {"hfm-gain-schedule"});
   head.GetInt("version", 1, 1);
@@ -148,7 +148,7 @@ GainSchedule ParseGainScheduleConfig(const std::string& text, const std::string&
     if (i > 0 && !(p.forward_speed > points.back().forward_speed))
       throw s.MakeError("forward_speed_m_per_s",
                         "must be greater than the previous point's [" + names[i - 1] + "] (" +
-                            io::FormatDouble(points.back().forward_speed) +
+                            common::FormatDouble(points.back().forward_speed) +
                             " m/s): speeds must increase strictly");
     const auto xs = s.GetDoubleList("trim_state", static_cast<size_t>(n));
     const auto us = s.GetDoubleList("trim_controls", static_cast<size_t>(m));
@@ -162,7 +162,7 @@ GainSchedule ParseGainScheduleConfig(const std::string& text, const std::string&
 }
 
 GainSchedule ReadGainScheduleFile(const std::string& path) {
-  return ParseGainScheduleConfig(io::ReadTextFile(path), path);
+  return ParseGainScheduleConfig(common::ReadTextFile(path), path);
 }
 
 std::string FormatGainScheduleConfig(const GainSchedule& schedule) {
@@ -185,7 +185,7 @@ std::string FormatGainScheduleConfig(const GainSchedule& schedule) {
     for (char c : label) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
     if (!ok) label = "p" + std::to_string(i);
     os << "\n[point." << label << "]\n";
-    os << "forward_speed_m_per_s = " << io::FormatDouble(p.forward_speed) << "\n";
+    os << "forward_speed_m_per_s = " << common::FormatDouble(p.forward_speed) << "\n";
     os << "trim_state = " << List(p.trim_state) << "\n";
     os << "trim_controls = " << List(p.trim_controls) << "\n";
     os << "K = [";
@@ -198,7 +198,7 @@ std::string FormatGainScheduleConfig(const GainSchedule& schedule) {
 }
 
 void WriteGainScheduleFile(const GainSchedule& schedule, const std::string& path) {
-  io::WriteFileAtomically(path, FormatGainScheduleConfig(schedule));
+  common::WriteFileAtomically(path, FormatGainScheduleConfig(schedule));
 }
 
 }  // namespace hfm::control

@@ -4,7 +4,7 @@
 // (x*, u*) and LQR gains K, one per forward speed; at each instant the point with the nearest
 // forward speed is used (no interpolation, as in the seed). Ties go to the lower speed.
 //
-// File format (the project's config format, hfm/io/config_file.h):
+// File format (the project's config format, common/config_file.h):
 //
 //   [gain_schedule]
 //   format = hfm-gain-schedule
@@ -20,7 +20,7 @@
 //   trim_controls = [...]              # m numbers, units of control_units
 //   K = [[...], ...]                   # m rows of n numbers, du = -K dx [control unit/state unit]
 //
-// Errors (hfm::InputError) name the file, line, section and key: missing or unknown keys,
+// Errors (common::InputError) name the file, line, section and key: missing or unknown keys,
 // non-finite numbers, wrong sizes (expected vs got), speeds not increasing.
 #pragma once
 

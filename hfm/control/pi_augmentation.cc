@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::control {
 namespace {
@@ -50,8 +50,8 @@ VectorLayout PiIntegratorLayout(const PiAugmentationConfig& config) {
 }
 
 double WrapAngle(double angle) {
-  double a = std::remainder(angle, 2.0 * kPi);  // [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
+  double a = std::remainder(angle, 2.0 * common::kPi);  // [-pi, pi]
+  if (a <= -common::kPi) a += 2.0 * common::kPi;
   return a;
 }
 

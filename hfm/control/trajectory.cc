@@ -7,9 +7,9 @@
 #include <stdexcept>
 
 #include "hfm/core/frames.h"
-#include "hfm/io/config_file.h"
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/config_file.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
 namespace hfm::control {
 namespace {
@@ -40,8 +40,8 @@ struct Quintic {
 };
 
 std::string Vec(const Eigen::Vector3d& v) {
-  return "[" + io::FormatDouble(v.x()) + ", " + io::FormatDouble(v.y()) + ", " +
-         io::FormatDouble(v.z()) + "]";
+  return "[" + common::FormatDouble(v.x()) + ", " + common::FormatDouble(v.y()) + ", " +
+         common::FormatDouble(v.z()) + "]";
 }
 
 }  // namespace
@@ -64,9 +64,9 @@ Trajectory::Trajectory(std::vector<TrajectoryWaypoint> waypoints,
         !Finite(w.v_rel) || !Finite(w.a_rel) || !std::isfinite(w.psiDt))
       throw std::invalid_argument(name + " has a non-finite value");
     if (i > 0 && !(w.time > waypoints_[i - 1].time))
-      throw std::invalid_argument(name + ": time " + io::FormatDouble(w.time) +
+      throw std::invalid_argument(name + ": time " + common::FormatDouble(w.time) +
                                   " s must be greater than the previous waypoint's " +
-                                  io::FormatDouble(waypoints_[i - 1].time) + " s");
+                                  common::FormatDouble(waypoints_[i - 1].time) + " s");
   }
   for (const auto* w : {&waypoints_.front(), &waypoints_.back()})
     if (w->a_rel.norm() != 0.0)
@@ -111,7 +111,7 @@ TrajectorySample Trajectory::Evaluate(double t) const {
 // ---------------------------------------------------------------------------------------
 
 Trajectory ParseTrajectoryConfig(const std::string& text, const std::string& source_name) {
-  const auto doc = io::ConfigDocument::ParseString(text, source_name);
+  const auto doc = common::ConfigDocument::ParseString(text, source_name);
   const auto& head = doc.Section("trajectory");
   head.GetEnum("format", {"hfm-trajectory"});
   head.GetInt("version", 1, 1);
@@ -131,7 +131,7 @@ Trajectory ParseTrajectoryConfig(const std::string& text, const std::string& sou
     w.time = s.GetDouble("time_s");
     if (i > 0 && !(w.time > wps.back().time))
       throw s.MakeError("time_s", "must be greater than the time of the previous waypoint [" +
-                                      names[i - 1] + "] (" + io::FormatDouble(wps.back().time) +
+                                      names[i - 1] + "] (" + common::FormatDouble(wps.back().time) +
                                       " s): waypoint times must increase strictly");
     w.p_rel = s.GetVector3("position_m");
     w.psi = s.GetDouble("heading_rad");
@@ -149,7 +149,7 @@ Trajectory ParseTrajectoryConfig(const std::string& text, const std::string& sou
 }
 
 Trajectory ReadTrajectoryFile(const std::string& path) {
-  return ParseTrajectoryConfig(io::ReadTextFile(path), path);
+  return ParseTrajectoryConfig(common::ReadTextFile(path), path);
 }
 
 std::string FormatTrajectoryConfig(const Trajectory& trajectory) {
@@ -173,19 +173,19 @@ std::string FormatTrajectoryConfig(const Trajectory& trajectory) {
     for (char c : label) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
     if (!ok) label = "w" + std::to_string(i);
     os << "\n[waypoint." << label << "]\n";
-    os << "time_s = " << io::FormatDouble(w.time) << "\n";
+    os << "time_s = " << common::FormatDouble(w.time) << "\n";
     os << "position_m = " << Vec(w.p_rel) << "\n";
-    os << "heading_rad = " << io::FormatDouble(w.psi) << "\n";
+    os << "heading_rad = " << common::FormatDouble(w.psi) << "\n";
     os << "velocity_m_per_s = " << Vec(w.v_rel) << "\n";
     os << "acceleration_m_per_s2 = " << Vec(w.a_rel) << "\n";
-    os << "heading_rate_rad_per_s = " << io::FormatDouble(w.psiDt) << "\n";
+    os << "heading_rate_rad_per_s = " << common::FormatDouble(w.psiDt) << "\n";
     ++i;
   }
   return os.str();
 }
 
 void WriteTrajectoryFile(const Trajectory& trajectory, const std::string& path) {
-  io::WriteFileAtomically(path, FormatTrajectoryConfig(trajectory));
+  common::WriteFileAtomically(path, FormatTrajectoryConfig(trajectory));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -194,12 +194,12 @@ void LandingManoeuvreConfig::Validate() const {
   auto positive = [](double x, const char* name) {
     if (!(x > 0) || !std::isfinite(x))
       throw std::invalid_argument(std::string("LandingManoeuvreConfig: ") + name +
-                                  " must be > 0, got " + io::FormatDouble(x));
+                                  " must be > 0, got " + common::FormatDouble(x));
   };
   auto non_negative = [](double x, const char* name) {
     if (!(x >= 0) || !std::isfinite(x))
       throw std::invalid_argument(std::string("LandingManoeuvreConfig: ") + name +
-                                  " must be >= 0, got " + io::FormatDouble(x));
+                                  " must be >= 0, got " + common::FormatDouble(x));
   };
   non_negative(ship_speed, "ship_speed");
   non_negative(start_delay, "start_delay");

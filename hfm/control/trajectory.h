@@ -12,7 +12,7 @@
 // and after the last waypoint p_rel continues at that waypoint's relative velocity (its
 // acceleration must then be zero for C2 there, which Validate() requires).
 //
-// File format (the project's config format, hfm/io/config_file.h; SI units in the key names):
+// File format (the project's config format, common/config_file.h; SI units in the key names):
 //
 //   [trajectory]
 //   format = hfm-trajectory            # required
@@ -81,7 +81,7 @@ class Trajectory final {
   std::string description_;
 };
 
-/// Reads a trajectory file (format above). Throws hfm::InputError.
+/// Reads a trajectory file (format above). Throws common::InputError.
 Trajectory ReadTrajectoryFile(const std::string& path);
 Trajectory ParseTrajectoryConfig(const std::string& text, const std::string& source_name);
 /// The file text of a trajectory (round-trips through ParseTrajectoryConfig).

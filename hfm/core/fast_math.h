@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm {
 
@@ -34,8 +34,8 @@ inline double Atan2(double y, double x) {
   const double atan_z =
       z + z * z2 * (-1.0 / 3.0 + z2 * (1.0 / 5.0 + z2 * (-1.0 / 7.0 + z2 * (1.0 / 9.0))));
   double a = kAtanSixteenths[k] + atan_z;
-  if (steep) a = 0.5 * kPi - a;
-  if (std::signbit(x)) a = kPi - a;
+  if (steep) a = 0.5 * common::kPi - a;
+  if (std::signbit(x)) a = common::kPi - a;
   return std::signbit(y) ? -a : a;
 }
 

@@ -7,13 +7,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hfm::inflow {
 
 namespace {
 
-constexpr double kSkewCoupling = 15.0 * kPi / 64.0;  // L_31 = -L_13 = kSkewCoupling * X
+constexpr double kSkewCoupling = 15.0 * common::kPi / 64.0;  // L_31 = -L_13 = kSkewCoupling * X
 
 void CheckInput(const PetersHeInput& in, const char* where) {
   if (!std::isfinite(in.lambda_free) || !std::isfinite(in.C_T) || !std::isfinite(in.C_1s) ||
@@ -36,7 +36,7 @@ void CheckInput(const PetersHeInput& in, const char* where) {
 }  // namespace
 
 PetersHeInflow::PetersHeInflow(PetersHeConfig config) : config_(config) {
-  if (!(config_.max_wake_skew >= 0.0 && config_.max_wake_skew <= kPi / 2.0)) {
+  if (!(config_.max_wake_skew >= 0.0 && config_.max_wake_skew <= common::kPi / 2.0)) {
     std::ostringstream os;
     os << "PetersHeConfig.max_wake_skew = " << config_.max_wake_skew
        << " rad, expected in [0, pi/2] (beyond edgewise flow the influence coefficient "
@@ -115,7 +115,7 @@ Eigen::Vector3d PetersHeInflow::CalcSteadyState(const PetersHeInput& in) const {
     hi += step;
     f_hi = residual(hi);
   }
-  HFM_ASSERT(f_lo <= 0.0 && f_hi >= 0.0);
+  COMMON_ASSERT(f_lo <= 0.0 && f_hi >= 0.0);
   double l0 = std::clamp(guess, lo, hi);
   for (int iter = 0; iter < 200; ++iter) {
     const double r = residual(l0);

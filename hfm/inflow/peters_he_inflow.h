@@ -55,7 +55,7 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::inflow {
 
@@ -67,7 +67,7 @@ enum class ApparentMass {
 struct PetersHeConfig {
   ApparentMass apparent_mass = ApparentMass::kPetersHe;
   /// Largest wake skew angle used in the influence matrix [rad], in [0, pi/2].
-  double max_wake_skew = kPi / 2.0;
+  double max_wake_skew = common::kPi / 2.0;
 };
 
 /// Non-dimensional inputs, normalised by Omega R (velocities), rho pi R^2 (Omega R)^2 (thrust),
@@ -96,9 +96,9 @@ class PetersHeInflow final {
   static constexpr int kNumStates = 3;  // lambda_0, lambda_1s, lambda_1c [-]
   /// Floor on V_T and V [-] (see the header comment).
   static constexpr double kMinMassFlow = 1e-6;
-  static constexpr double kApparentMassPetersHe = 128.0 / (75.0 * kPi);
-  static constexpr double kApparentMassPittPeters = 8.0 / (3.0 * kPi);
-  static constexpr double kApparentMassHarmonic = 16.0 / (45.0 * kPi);
+  static constexpr double kApparentMassPetersHe = 128.0 / (75.0 * common::kPi);
+  static constexpr double kApparentMassPittPeters = 8.0 / (3.0 * common::kPi);
+  static constexpr double kApparentMassHarmonic = 16.0 / (45.0 * common::kPi);
 
   /// Throws std::invalid_argument if max_wake_skew is outside [0, pi/2].
   explicit PetersHeInflow(PetersHeConfig config = {});

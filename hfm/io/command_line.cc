@@ -4,8 +4,8 @@
 #include <set>
 #include <stdexcept>
 
-#include "hfm/core/error.h"
-#include "hfm/io/text.h"
+#include "common/error.h"
+#include "common/text.h"
 
 namespace hfm::io {
 
@@ -63,7 +63,7 @@ std::string ParsedArgs::GetString(const std::string& name) const {
 std::optional<double> ParsedArgs::GetOptionalDouble(const std::string& name) const {
   const std::string* v = Lookup(name);
   if (!v) return std::nullopt;
-  const auto x = ParseFiniteDouble(*v);
+  const auto x = common::ParseFiniteDouble(*v);
   if (!x) throw std::logic_error("ParsedArgs: '" + name + "' is not a number option");
   return *x;
 }
@@ -79,7 +79,7 @@ double ParsedArgs::GetDouble(const std::string& name) const {
 std::optional<int> ParsedArgs::GetOptionalInt(const std::string& name) const {
   const std::string* v = Lookup(name);
   if (!v) return std::nullopt;
-  const auto x = ParseInt64(*v);
+  const auto x = common::ParseInt64(*v);
   if (!x) throw std::logic_error("ParsedArgs: '" + name + "' is not an integer option");
   return static_cast<int>(*x);
 }
@@ -123,13 +123,13 @@ Command& Command::AddPath(const std::string& name, const std::string& help,
   return AddOption({name, Type::kPath, help, {}, 0, 0, {}, std::move(default_value), false});
 }
 
-Command& Command::AddDouble(const std::string& name, const std::string& help, const Range& range,
+Command& Command::AddDouble(const std::string& name, const std::string& help, const common::Range& range,
                             std::optional<double> default_value) {
   if (default_value && !range.Contains(*default_value))
     throw std::logic_error("Command '" + usage_name_ + "': default of --" + name +
                            " is outside " + range.ToString());
   std::optional<std::string> text;
-  if (default_value) text = FormatDouble(*default_value);
+  if (default_value) text = common::FormatDouble(*default_value);
   return AddOption({name, Type::kDouble, help, range, 0, 0, {}, text, false});
 }
 
@@ -193,7 +193,7 @@ std::string Command::Expected(const Option& o) const {
 }
 
 void Command::Fail(const std::string& message) const {
-  throw InputError(usage_name_ + ": " + message + " (see '" + usage_name_ + " --help')");
+  throw common::InputError(usage_name_ + ": " + message + " (see '" + usage_name_ + " --help')");
 }
 
 void Command::CheckValue(const Option& o, const std::string& value) const {
@@ -203,18 +203,18 @@ void Command::CheckValue(const Option& o, const std::string& value) const {
     case Type::kString:
     case Type::kPath: ok = !value.empty(); break;
     case Type::kDouble: {
-      const auto x = ParseFiniteDouble(value);
+      const auto x = common::ParseFiniteDouble(value);
       ok = x && o.range.Contains(*x);
       break;
     }
     case Type::kInt: {
-      const auto x = ParseInt64(value);
+      const auto x = common::ParseInt64(value);
       ok = x && *x >= o.int_min && *x <= o.int_max;
       break;
     }
     case Type::kEnum:
       ok = std::find(o.allowed.begin(), o.allowed.end(), value) != o.allowed.end();
-      if (!ok) hint = DidYouMean(value, o.allowed);
+      if (!ok) hint = common::DidYouMean(value, o.allowed);
       break;
     case Type::kFlag: break;
   }
@@ -290,7 +290,7 @@ ParsedArgs Command::Parse(const std::vector<std::string>& args) const {
       const auto it = std::find_if(options_.begin(), options_.end(),
                                    [&](const Option& o) { return o.name == name; });
       if (it == options_.end()) {
-        std::string hint = DidYouMean(name, names, "'--", "'");
+        std::string hint = common::DidYouMean(name, names, "'--", "'");
         Fail("unknown option '--" + name + "'" + hint);
       }
       const Option& o = *it;
@@ -308,9 +308,9 @@ ParsedArgs Command::Parse(const std::vector<std::string>& args) const {
       out.values_[name] = *value;
       continue;
     }
-    if (!options_done && a.size() > 1 && a[0] == '-' && !ParseFiniteDouble(a)) {
+    if (!options_done && a.size() > 1 && a[0] == '-' && !common::ParseFiniteDouble(a)) {
       Fail("unknown option '" + a + "'; options start with '--'" +
-           DidYouMean(a.substr(1), names, "'--", "'"));
+           common::DidYouMean(a.substr(1), names, "'--", "'"));
     }
     if (next_positional >= positionals_.size()) {
       Fail("unexpected argument '" + a + "'" +
@@ -366,7 +366,7 @@ ParsedArgs CommandSet::Parse(const std::vector<std::string>& args) const {
   for (const auto& n : names_) commands += (commands.empty() ? "" : ", ") + n;
   const std::string see = " (see '" + program_ + " --help')";
   if (args.empty())
-    throw InputError(program_ + ": missing command; expected one of: " + commands + see);
+    throw common::InputError(program_ + ": missing command; expected one of: " + commands + see);
   const std::string& first = args[0];
   if (first == "-h" || first == "--help" || first == "help") {
     ParsedArgs out;
@@ -378,7 +378,7 @@ ParsedArgs CommandSet::Parse(const std::vector<std::string>& args) const {
   if (it == names_.end()) {
     const std::string what = first.rfind("-", 0) == 0 ? "expected a command before '" + first + "'"
                                                       : "unknown command '" + first + "'";
-    throw InputError(program_ + ": " + what + DidYouMean(first, names_) +
+    throw common::InputError(program_ + ": " + what + common::DidYouMean(first, names_) +
                      "; commands: " + commands + see);
   }
   const Command& command = *commands_[static_cast<std::size_t>(it - names_.begin())];

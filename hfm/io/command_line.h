@@ -5,7 +5,7 @@
 //   CommandSet hfm("hfm", "Sea King flight mechanics");
 //   hfm.Add("trim", "Trim the aircraft at a flight condition")
 //       .AddPath("aircraft", "aircraft config file").Required()
-//       .AddDouble("speed-mps", "true airspeed [m/s]", Range::Closed(0, 100), 0.0)
+//       .AddDouble("speed-mps", "true airspeed [m/s]", common::Range::Closed(0, 100), 0.0)
 //       .AddPath("out", "trim result (CSV)", "trim.csv");
 //   const ParsedArgs args = hfm.Parse(argc, argv);
 //   if (args.help_requested()) { std::cout << args.help_text(); return 0; }
@@ -15,7 +15,7 @@
 // Flags take no value. "--" ends the options. "-h"/"--help" anywhere asks for help. Option names
 // carry their unit like config keys do (--speed-mps, --duration-s).
 //
-// Errors are hfm::InputError naming the program, the option, the value and what was expected,
+// Errors are common::InputError naming the program, the option, the value and what was expected,
 // with "did you mean" for unknown options and commands; main() prints e.what() and exits 2.
 // Declaring the same option twice, or asking for an undeclared one, is std::logic_error.
 #pragma once
@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "hfm/io/range.h"
+#include "common/range.h"
 
 namespace hfm::io {
 
@@ -77,7 +77,7 @@ class Command {
   Command& AddPath(const std::string& name, const std::string& help,
                    std::optional<std::string> default_value = std::nullopt);
   Command& AddDouble(const std::string& name, const std::string& help,
-                     const Range& range = Range::Any(),
+                     const common::Range& range = common::Range::Any(),
                      std::optional<double> default_value = std::nullopt);
   Command& AddInt(const std::string& name, const std::string& help, int min, int max,
                   std::optional<int> default_value = std::nullopt);
@@ -104,7 +104,7 @@ class Command {
     std::string name;
     Type type = Type::kString;
     std::string help;
-    Range range;
+    common::Range range;
     int int_min = 0;
     int int_max = 0;
     std::vector<std::string> allowed;

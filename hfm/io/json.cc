@@ -9,8 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
 namespace hfm::io {
 
@@ -74,7 +74,7 @@ class JsonParser {
     return col;
   }
   [[noreturn]] void FailAt(std::size_t pos, const std::string& message) const {
-    throw InputError(*source_ + ":" + std::to_string(line_) + ":" + std::to_string(Column(pos)) +
+    throw common::InputError(*source_ + ":" + std::to_string(line_) + ":" + std::to_string(Column(pos)) +
                      ": " + message);
   }
   [[noreturn]] void Fail(const std::string& message) const { FailAt(pos_, message); }
@@ -136,7 +136,7 @@ class JsonParser {
         if (word == "null") return Located(JsonValue(), line, column);
         return Located(JsonValue(word == "true"), line, column);
       }
-      Fail("invalid literal '" + Abbreviate(word, 20) + "'; expected true, false or null");
+      Fail("invalid literal '" + common::Abbreviate(word, 20) + "'; expected true, false or null");
     }
     if (c == 'N' || c == 'I') {
       std::size_t end = pos_;
@@ -172,7 +172,7 @@ class JsonParser {
       for (std::size_t i = 0; i < obj.object_.size(); ++i) {
         if (obj.object_[i].key == key) {
           line_ = key_line;  // report at the duplicate
-          throw InputError(*source_ + ":" + std::to_string(key_line) + ":" +
+          throw common::InputError(*source_ + ":" + std::to_string(key_line) + ":" +
                            std::to_string(key_column) + ": duplicate object member \"" + key +
                            "\" (first at " + std::to_string(key_locations[i].first) + ":" +
                            std::to_string(key_locations[i].second) + ")");
@@ -181,7 +181,7 @@ class JsonParser {
       key_locations.emplace_back(key_line, key_column);
       SkipWhitespace();
       if (pos_ >= t_.size() || t_[pos_] != ':')
-        Fail("expected ':' after member name \"" + Abbreviate(key, 40) + "\", got " + Describe());
+        Fail("expected ':' after member name \"" + common::Abbreviate(key, 40) + "\", got " + Describe());
       ++pos_;
       SkipWhitespace();
       JsonValue value = ParseValue(depth + 1);
@@ -255,7 +255,7 @@ class JsonParser {
     double value = 0.0;
     const auto result = std::from_chars(t_.data() + begin, t_.data() + pos_, value);
     if (result.ec != std::errc() || !std::isfinite(value))
-      FailAt(begin, "number " + Abbreviate(t_.substr(begin, pos_ - begin), 40) +
+      FailAt(begin, "number " + common::Abbreviate(t_.substr(begin, pos_ - begin), 40) +
                         " is out of the range of a double");
     return value;
   }
@@ -403,7 +403,7 @@ std::string JsonValue::Where() const {
 }
 
 void JsonValue::ThrowType(const char* expected) const {
-  throw InputError(Where() + ": expected " + expected + ", got " + TypeName(type_));
+  throw common::InputError(Where() + ": expected " + expected + ", got " + TypeName(type_));
 }
 
 bool JsonValue::AsBool() const {
@@ -418,7 +418,7 @@ int JsonValue::AsInt() const {
   if (type_ != Type::kNumber) ThrowType("an integer");
   if (number_ != std::floor(number_) || number_ < std::numeric_limits<int>::min() ||
       number_ > std::numeric_limits<int>::max())
-    throw InputError(Where() + ": expected an integer, got " + FormatDouble(number_));
+    throw common::InputError(Where() + ": expected an integer, got " + common::FormatDouble(number_));
   return static_cast<int>(number_);
 }
 const std::string& JsonValue::AsString() const {
@@ -447,7 +447,7 @@ std::vector<double> JsonValue::AsDoubleList(std::optional<int> size) const {
       size ? "an array of " + std::to_string(*size) + " numbers" : std::string("an array of numbers");
   if (type_ != Type::kArray) ThrowType(expected.c_str());
   if (size && static_cast<int>(array_.size()) != *size)
-    throw InputError(Where() + ": expected " + expected + ", got " +
+    throw common::InputError(Where() + ": expected " + expected + ", got " +
                      std::to_string(array_.size()) + " entries");
   std::vector<double> out;
   for (const JsonValue& v : array_) out.push_back(v.AsDouble());
@@ -464,7 +464,7 @@ std::vector<std::string> JsonValue::AsStringList(std::optional<int> size) const 
       size ? "an array of " + std::to_string(*size) + " strings" : std::string("an array of strings");
   if (type_ != Type::kArray) ThrowType(expected.c_str());
   if (size && static_cast<int>(array_.size()) != *size)
-    throw InputError(Where() + ": expected " + expected + ", got " +
+    throw common::InputError(Where() + ": expected " + expected + ", got " +
                      std::to_string(array_.size()) + " entries");
   std::vector<std::string> out;
   for (const JsonValue& v : array_) out.push_back(v.AsString());
@@ -479,18 +479,18 @@ Eigen::MatrixXd JsonValue::AsMatrix(int rows, int cols) const {
   if (type_ != Type::kArray) ThrowType(expected.c_str());
   const int num_rows = static_cast<int>(array_.size());
   if (rows >= 0 && num_rows != rows)
-    throw InputError(Where() + ": expected " + expected + ", got " + std::to_string(num_rows) +
+    throw common::InputError(Where() + ": expected " + expected + ", got " + std::to_string(num_rows) +
                      " rows");
   int num_cols = cols;
   for (int i = 0; i < num_rows; ++i) {
     const JsonValue& row = array_[static_cast<std::size_t>(i)];
     if (row.type_ != Type::kArray)
-      throw InputError(row.Where() + ": expected row " + std::to_string(i + 1) + " of " + dims +
+      throw common::InputError(row.Where() + ": expected row " + std::to_string(i + 1) + " of " + dims +
                        " to be an array of numbers, got " + TypeName(row.type_));
     const int n = static_cast<int>(row.array_.size());
     if (num_cols < 0) num_cols = n;
     if (n != num_cols)
-      throw InputError(row.Where() + ": expected row " + std::to_string(i + 1) + " of " + dims +
+      throw common::InputError(row.Where() + ": expected row " + std::to_string(i + 1) + " of " + dims +
                        " to have " + std::to_string(num_cols) + " entries, got " +
                        std::to_string(n));
   }
@@ -516,8 +516,8 @@ const JsonValue& JsonValue::At(std::string_view key) const {
   if (const JsonValue* v = Find(key)) return *v;
   std::vector<std::string> names;
   for (const JsonMember& m : object_) names.push_back(m.key);
-  std::string hint = DidYouMean(key, names, "\"", "\"");
-  throw InputError(Where() + ": object has no member \"" + std::string(key) + "\"" + hint);
+  std::string hint = common::DidYouMean(key, names, "\"", "\"");
+  throw common::InputError(Where() + ": object has no member \"" + std::string(key) + "\"" + hint);
 }
 
 JsonValue& JsonValue::Set(std::string key, JsonValue value) {
@@ -541,7 +541,7 @@ std::size_t JsonValue::size() const {
 const JsonValue& JsonValue::At(std::size_t index) const {
   if (type_ != Type::kArray) ThrowType("an array");
   if (index >= array_.size())
-    throw InputError(Where() + ": expected an array of at least " + std::to_string(index + 1) +
+    throw common::InputError(Where() + ": expected an array of at least " + std::to_string(index + 1) +
                      " entries, got " + std::to_string(array_.size()));
   return array_[index];
 }
@@ -569,7 +569,7 @@ JsonValue ParseJson(std::string_view text, const std::string& source_name) {
   return JsonParser(text, source_name).Run();
 }
 
-JsonValue ReadJsonFile(const std::string& path) { return ParseJson(ReadTextFile(path), path); }
+JsonValue ReadJsonFile(const std::string& path) { return ParseJson(common::ReadTextFile(path), path); }
 
 namespace {
 
@@ -612,9 +612,9 @@ void Write(std::string& out, const JsonValue& v, int indent, int level, const st
     case JsonValue::Type::kBool: out += v.AsBool() ? "true" : "false"; return;
     case JsonValue::Type::kNumber:
       if (!std::isfinite(v.AsDouble()))
-        throw std::invalid_argument("WriteJson: non-finite number " + FormatDouble(v.AsDouble()) +
+        throw std::invalid_argument("WriteJson: non-finite number " + common::FormatDouble(v.AsDouble()) +
                                     " at " + path + "; JSON has no NaN or Infinity");
-      out += FormatDouble(v.AsDouble());
+      out += common::FormatDouble(v.AsDouble());
       return;
     case JsonValue::Type::kString: WriteString(out, v.AsString()); return;
     case JsonValue::Type::kArray: {
@@ -664,7 +664,7 @@ std::string WriteJson(const JsonValue& value, int indent) {
 }
 
 void WriteJsonFileAtomically(const std::string& path, const JsonValue& value, int indent) {
-  WriteFileAtomically(path, WriteJson(value, indent) + "\n");
+  common::WriteFileAtomically(path, WriteJson(value, indent) + "\n");
 }
 
 }  // namespace hfm::io

@@ -8,7 +8,7 @@
 //   out.Set("A", JsonValue::FromMatrix(A));
 //   WriteJsonFileAtomically("linear_model.json", out);
 //
-// Parse errors are hfm::InputError "source:line:column: <what was expected>"; columns count
+// Parse errors are common::InputError "source:line:column: <what was expected>"; columns count
 // characters (UTF-8 code points) from 1. Values read from a file remember where they were, so
 // the typed accessors (AsDouble, At, AsMatrix, ...) report "model.json:3:7: expected a number,
 // got a string". Objects keep their members in file order; duplicate names are rejected.
@@ -25,7 +25,7 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hfm::io {
 
@@ -66,7 +66,7 @@ class JsonValue {
   bool is_array() const { return type_ == Type::kArray; }
   bool is_object() const { return type_ == Type::kObject; }
 
-  // Typed access; a wrong type throws InputError naming the location and both types.
+  // Typed access; a wrong type throws common::InputError naming the location and both types.
   bool AsBool() const;
   double AsDouble() const;
   /// A number with an integral value that fits an int.
@@ -85,7 +85,7 @@ class JsonValue {
 
   // Objects.
   bool Has(std::string_view key) const;  ///< False for non-objects.
-  /// The member `key`; InputError (with "did you mean") if absent or not an object.
+  /// The member `key`; common::InputError (with "did you mean") if absent or not an object.
   const JsonValue& At(std::string_view key) const;
   /// The member `key`, or nullptr.
   const JsonValue* Find(std::string_view key) const;
@@ -133,7 +133,7 @@ JsonValue ReadJsonFile(const std::string& path);
 /// double (never more than max_digits10 = 17 significant digits). Throws
 /// std::invalid_argument on a non-finite number, naming its path (e.g. "$.A[2][0]").
 std::string WriteJson(const JsonValue& value, int indent = 2);
-/// WriteJson + WriteFileAtomically, with a final newline.
+/// WriteJson + common::WriteFileAtomically, with a final newline.
 void WriteJsonFileAtomically(const std::string& path, const JsonValue& value, int indent = 2);
 
 }  // namespace hfm::io

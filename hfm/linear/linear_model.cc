@@ -1,4 +1,4 @@
-#include "hfm/core/finite.h"
+#include "common/finite.h"
 #include "hfm/linear/linear_model.h"
 
 #include <algorithm>
@@ -12,14 +12,14 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "hfm/core/error.h"
-#include "hfm/io/file_io.h"
+#include "common/error.h"
+#include "common/file_io.h"
 #include "hfm/io/json.h"
 
 namespace hfm::linear {
 namespace {
 
-using hfm::AllFinite;
+using common::AllFinite;
 
 std::string Size(Eigen::Index r, Eigen::Index c) {
   return std::to_string(r) + "x" + std::to_string(c);
@@ -31,7 +31,7 @@ void CheckMatrix(const char* name, const Eigen::MatrixXd& M, Eigen::Index rows, 
     throw std::invalid_argument(std::string("LinearModel: ") + name + " must be " +
                                 Size(rows, cols) + " (" + why + "), got " +
                                 Size(M.rows(), M.cols()));
-  if (!AllFinite(M))
+  if (!common::AllFinite(M))
     throw std::invalid_argument(std::string("LinearModel: ") + name + " has non-finite entries");
 }
 
@@ -40,7 +40,7 @@ void CheckVector(const char* name, const Eigen::VectorXd& v, Eigen::Index size, 
     throw std::invalid_argument(std::string("LinearModel: trim ") + name + " must have " +
                                 std::to_string(size) + " entries (" + why + "), got " +
                                 std::to_string(v.size()));
-  if (!AllFinite(v))
+  if (!common::AllFinite(v))
     throw std::invalid_argument(std::string("LinearModel: trim ") + name +
                                 " has non-finite entries");
 }
@@ -280,7 +280,7 @@ namespace {
 using io::JsonValue;
 
 [[noreturn]] void Fail(const JsonValue& at, const std::string& message) {
-  throw InputError(at.Where() + ": " + message);
+  throw common::InputError(at.Where() + ": " + message);
 }
 
 void CheckKeys(const JsonValue& obj, const std::vector<std::string>& allowed,
@@ -445,7 +445,7 @@ LinearModel ParseLinearModelJson(const std::string& text, const std::string& sou
 }
 
 LinearModel ReadLinearModelFile(const std::string& path) {
-  return ParseLinearModelJson(io::ReadTextFile(path), path);
+  return ParseLinearModelJson(common::ReadTextFile(path), path);
 }
 
 std::string FormatLinearModelJson(const LinearModel& model) {

@@ -148,13 +148,13 @@ std::vector<Mode> CalcModes(const LinearModel& model);
 std::string FormatModes(const LinearModel& model, const std::vector<Mode>& modes);
 
 // ---------------------------------------------------------------------------------------
-// Files (JSON, schema above). Errors are hfm::InputError naming the file, the key and what
+// Files (JSON, schema above). Errors are common::InputError naming the file, the key and what
 // was expected (e.g. "lin.json: \"A\" has 11 rows, expected 12 (one per state)").
 
 LinearModel ReadLinearModelFile(const std::string& path);
 LinearModel ParseLinearModelJson(const std::string& text, const std::string& source_name);
 std::string FormatLinearModelJson(const LinearModel& model);
-/// Written atomically (hfm::io::WriteFileAtomically).
+/// Written atomically (common::WriteFileAtomically).
 void WriteLinearModelFile(const LinearModel& model, const std::string& path);
 
 }  // namespace hfm::linear

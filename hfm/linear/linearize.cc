@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::linear {
 
@@ -17,8 +17,6 @@ void LinearizeConfig::Validate() const {
     if (!(control_perturbation(i) > 0) || !std::isfinite(control_perturbation(i)))
       throw std::invalid_argument("LinearizeConfig: control_perturbation(" + std::to_string(i) +
                                   ") must be > 0");
-  if (!(azimuth_step > 0) || azimuth_step > 0.2)
-    throw std::invalid_argument("LinearizeConfig: azimuth_step must be in (0, 0.2] rad");
   if (settle_revolutions < 0)
     throw std::invalid_argument("LinearizeConfig: settle_revolutions must be >= 0");
 }
@@ -28,8 +26,7 @@ Eigen::Matrix<double, 12, 1> CalcQuasiSteadyRigidBodyDerivatives(
     const Eigen::VectorXd& x_full, const Eigen::Matrix<double, 12, 1>& x_rb,
     const Eigen::Vector4d& u, const LinearizeConfig& config) {
   const double dt = sim::CalcTimeStep(helicopter, config.azimuth_step);
-  const int steps_per_rev =
-      static_cast<int>(std::lround(2.0 * kPi / config.azimuth_step));
+  const int steps_per_rev = config.azimuth_step.steps_per_revolution();
   Eigen::VectorXd x = x_full;
   x.head<12>() = x_rb;
   const Eigen::VectorXd uu = u;

@@ -37,7 +37,7 @@ struct LinearizeConfig {
           .finished()};
   /// Perturbation per control [rad].
   Eigen::Vector4d control_perturbation{Eigen::Vector4d::Constant(0.002)};
-  double azimuth_step{0.017453292519943295};  ///< Integration step, main-rotor azimuth [rad].
+  sim::AzimuthStep azimuth_step{sim::AzimuthStep::FromDegrees(1.0)};  ///< Main-rotor azimuth step (1 deg).
   sim::IntegrationMethod method{sim::IntegrationMethod::kRk4};
   int settle_revolutions{3};   ///< Body held, rotor free, before averaging.
   /// Throws std::invalid_argument on non-positive sizes.

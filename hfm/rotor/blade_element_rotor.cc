@@ -8,7 +8,7 @@
 #include <type_traits>
 
 #include "hfm/core/fast_math.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::rotor {
 namespace {
@@ -38,7 +38,7 @@ void RotorConfig::Validate() const {
           root_cutout, "in [hinge_offset/radius, 1) (the aerodynamic blade starts outboard of the hinge)");
   Require(blade_mass > 0.0, *this, "blade_mass", blade_mass, "> 0 kg");
   Require(flap_spring >= 0.0, *this, "flap_spring", flap_spring, ">= 0 N m/rad");
-  Require(std::abs(twist) < kPi / 4, *this, "twist", twist, "|twist| < 45 deg");
+  Require(std::abs(twist) < common::kPi / 4, *this, "twist", twist, "|twist| < 45 deg");
   Require(std::abs(pitch_flap_coupling) <= 2.0, *this, "pitch_flap_coupling",
           pitch_flap_coupling, "in [-2, 2] (tan delta_3)");
   Require(rotor_speed > 0.0, *this, "rotor_speed", rotor_speed, "> 0 rad/s");
@@ -90,10 +90,10 @@ BladeElementRotor::BladeElementRotor(RotorConfig config,
   I_beta_ = config_.blade_mass * L * L / 3.0;
 }
 
-double BladeElementRotor::disk_area() const { return kPi * config_.radius * config_.radius; }
+double BladeElementRotor::disk_area() const { return common::kPi * config_.radius * config_.radius; }
 
 double BladeElementRotor::solidity() const {
-  return config_.num_blades * config_.chord / (kPi * config_.radius);
+  return config_.num_blades * config_.chord / (common::kPi * config_.radius);
 }
 
 void BladeElementRotor::AppendStateLayout(const std::string& prefix, VectorLayout* layout) const {
@@ -164,7 +164,7 @@ void BladeElementRotor::CalcLoads(const RotorInput& in, const double* x_rotor, R
   }
   // Azimuth of blade b: psi_1 + b dpsi, by rotating (cos, sin) through dpsi = 2 pi / N.
   // The hub-wind azimuth psi_W = psi - psi_wind likewise from (cos, sin) of psi_wind.
-  const double dpsi = 2.0 * kPi / N;
+  const double dpsi = 2.0 * common::kPi / N;
   const double c_dpsi = std::cos(dpsi), s_dpsi = std::sin(dpsi);
   const double c_wind = std::cos(psi_wind), s_wind = std::sin(psi_wind);
 

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
+#include "common/error.h"
+#include "common/units.h"
 
 namespace hfm::sim {
 
@@ -11,7 +11,7 @@ IntegrationMethod ParseIntegrationMethod(const std::string& name) {
   if (name == "rk4") return IntegrationMethod::kRk4;
   if (name == "heun2") return IntegrationMethod::kHeun2;
   if (name == "ab2") return IntegrationMethod::kAdamsBashforth2;
-  throw InputError("integration method '" + name + "': expected one of rk4, heun2, ab2");
+  throw common::InputError("integration method '" + name + "': expected one of rk4, heun2, ab2");
 }
 
 std::string ToString(IntegrationMethod method) {
@@ -23,10 +23,8 @@ std::string ToString(IntegrationMethod method) {
   return "?";
 }
 
-double CalcTimeStep(const vehicle::Helicopter& helicopter, double azimuth_step) {
-  if (!(azimuth_step > 0.0 && azimuth_step <= DegToRad(30.0)))
-    throw std::invalid_argument("CalcTimeStep: azimuth step must be in (0, 30] deg");
-  return azimuth_step / helicopter.main_rotor().config().rotor_speed;
+double CalcTimeStep(const vehicle::Helicopter& helicopter, const AzimuthStep& azimuth_step) {
+  return azimuth_step.CalcTimeStep(helicopter.main_rotor().config().rotor_speed);
 }
 
 StateIntegrator::StateIntegrator(const vehicle::Helicopter& helicopter, vehicle::Environment env,
@@ -74,7 +72,7 @@ void StateIntegrator::Step(double dt, const Eigen::VectorXd& u, Eigen::VectorXd*
 void WrapAzimuths(const vehicle::Helicopter& helicopter, Eigen::VectorXd* x) {
   for (int offset : {helicopter.main_rotor_offset(), helicopter.tail_rotor_offset()}) {
     double& psi = (*x)[offset];
-    if (psi >= 2.0 * kPi || psi < 0.0) psi -= 2.0 * kPi * std::floor(psi / (2.0 * kPi));
+    if (psi >= 2.0 * common::kPi || psi < 0.0) psi -= 2.0 * common::kPi * std::floor(psi / (2.0 * common::kPi));
   }
 }
 

@@ -15,18 +15,20 @@
 
 #include <Eigen/Core>
 
+#include "hfm/sim/azimuth_step.h"
+
 #include "hfm/vehicle/helicopter.h"
 
 namespace hfm::sim {
 
 enum class IntegrationMethod { kRk4, kHeun2, kAdamsBashforth2 };
 
-/// Parses "rk4", "heun2", "ab2" (throws hfm::InputError listing the choices otherwise).
+/// Parses "rk4", "heun2", "ab2" (throws common::InputError listing the choices otherwise).
 IntegrationMethod ParseIntegrationMethod(const std::string& name);
 std::string ToString(IntegrationMethod method);
 
-/// Time step for a main-rotor azimuth step [rad] (seed Table 2, HFM column).
-double CalcTimeStep(const vehicle::Helicopter& helicopter, double azimuth_step);
+/// Time step of a main-rotor azimuth step (seed Table 2, HFM column): delta_psi / Omega.
+double CalcTimeStep(const vehicle::Helicopter& helicopter, const AzimuthStep& azimuth_step);
 
 /// Integrator history owned by the caller (part of a restartable simulation state).
 struct IntegratorMemory {

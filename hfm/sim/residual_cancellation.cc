@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/dynamics/rigid_body.h"
 
 namespace hfm::sim {
@@ -17,7 +17,7 @@ HeldStart HoldAndMeasureResidual(const vehicle::Helicopter& helicopter,
     throw std::invalid_argument("HoldAndMeasureResidual: revolutions must be >= 1, got " +
                                 std::to_string(revolutions));
   const double dt = CalcTimeStep(helicopter, config.azimuth_step);
-  const int steps_per_rev = static_cast<int>(std::lround(2.0 * kPi / config.azimuth_step));
+  const int steps_per_rev = config.azimuth_step.steps_per_revolution();
   StateIntegrator integrator(helicopter, env, config.method);
   IntegratorMemory memory;
   vehicle::Evaluation ev;

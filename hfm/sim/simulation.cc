@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/dynamics/rigid_body.h"
 
 namespace hfm::sim {
@@ -16,7 +16,7 @@ SimulationResult Simulate(const vehicle::Helicopter& helicopter, const vehicle::
     throw std::invalid_argument("Simulate: duration must be >= 0 s");
   const double dt = CalcTimeStep(helicopter, config.azimuth_step);
   const auto num_steps = static_cast<std::int64_t>(std::llround(config.duration / dt));
-  const int steps_per_rev = static_cast<int>(std::lround(2.0 * kPi / config.azimuth_step));
+  const int steps_per_rev = config.azimuth_step.steps_per_revolution();
   StateIntegrator integrator(helicopter, env, config.method);
   IntegratorMemory memory;
   Eigen::VectorXd x = x0;
@@ -48,7 +48,7 @@ SimulationResult Simulate(const vehicle::Helicopter& helicopter, const vehicle::
 
 double CollectivePullup::CalcDeltaCollective(double t) const {
   if (t <= start || t >= start + duration) return 0.0;
-  return amplitude * 0.5 * (1.0 - std::cos(2.0 * kPi * (t - start) / duration));
+  return amplitude * 0.5 * (1.0 - std::cos(2.0 * common::kPi * (t - start) / duration));
 }
 
 const std::vector<std::string>& OutputChannelNames() {
@@ -76,14 +76,14 @@ void CalcOutputChannels(const vehicle::Helicopter& h, double t, const Eigen::Vec
   out->push_back(x[kU]);
   out->push_back(x[kV]);
   out->push_back(x[kW]);
-  for (int i : {kP, kQ, kR, kPhi, kTheta, kPsi}) out->push_back(RadToDeg(x[i]));
-  for (int i = 0; i < vehicle::kNumControls; ++i) out->push_back(RadToDeg(u[i]));
+  for (int i : {kP, kQ, kR, kPhi, kTheta, kPsi}) out->push_back(common::RadToDeg(x[i]));
+  for (int i = 0; i < vehicle::kNumControls; ++i) out->push_back(common::RadToDeg(u[i]));
   for (int i = 0; i < 3; ++i) out->push_back(ev.main_rotor.F_aero_B[i]);
   out->push_back(ev.main_rotor.thrust);
   out->push_back(ev.main_rotor.power);
   out->push_back(ev.tail_rotor.thrust);
   out->push_back(ev.tail_rotor.power);
-  out->push_back(RadToDeg(x[h.main_rotor_offset() + h.main_rotor().beta_index(0)]));
+  out->push_back(common::RadToDeg(x[h.main_rotor_offset() + h.main_rotor().beta_index(0)]));
   out->push_back(x[h.main_rotor_offset() + h.main_rotor().inflow_index()]);
   for (int i = 0; i < 6; ++i) out->push_back(ev.residual[i]);
 }

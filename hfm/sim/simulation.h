@@ -16,7 +16,7 @@
 namespace hfm::sim {
 
 struct SimulationConfig {
-  double azimuth_step{0.017453292519943295};  ///< Main-rotor azimuth per step [rad] (1 deg).
+  AzimuthStep azimuth_step{AzimuthStep::FromDegrees(1.0)};  ///< Main-rotor azimuth step (1 deg).
   IntegrationMethod method{IntegrationMethod::kRk4};
   double duration{};  ///< [s]
 };

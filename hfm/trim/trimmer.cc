@@ -7,7 +7,7 @@
 #include <Eigen/Dense>
 
 #include "hfm/core/frames.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/dynamics/rigid_body.h"
 
 namespace hfm::trim {
@@ -30,7 +30,7 @@ class PeriodicLoadsEvaluator {
                          loads::LoadsSource* source)
       : h_(h), env_(env), cond_(cond), config_(config), source_(source),
         integrator_(h, env, config.method) {
-    steps_per_rev_ = static_cast<int>(std::lround(2.0 * kPi / config.azimuth_step));
+    steps_per_rev_ = config.azimuth_step.steps_per_revolution();
     dt_ = sim::CalcTimeStep(h, config.azimuth_step);
     force_scale_ = h.weight(env);
     moment_scale_ = h.weight(env) * h.main_rotor().config().radius;
@@ -221,8 +221,8 @@ Vector6 MakeTrimGuess(const vehicle::Helicopter& h, const TrimCondition& c) {
   // Collective falls from about 14 deg in hover towards 10 deg at minimum power; cyclic
   // forward with speed; nose down with speed.
   const double mu_like = std::min(c.speed / 60.0, 1.0);
-  v << DegToRad(14.0 - 4.0 * mu_like), DegToRad(0.0), DegToRad(-4.0 * mu_like),
-      DegToRad(-3.0 * mu_like), DegToRad(-1.5), DegToRad(10.0 - 4.0 * mu_like);
+  v << common::DegToRad(14.0 - 4.0 * mu_like), common::DegToRad(0.0), common::DegToRad(-4.0 * mu_like),
+      common::DegToRad(-3.0 * mu_like), common::DegToRad(-1.5), common::DegToRad(10.0 - 4.0 * mu_like);
   return v;
 }
 

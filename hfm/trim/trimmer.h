@@ -37,7 +37,7 @@ struct TrimCondition {
 };
 
 struct TrimConfig {
-  double azimuth_step{0.017453292519943295};  ///< [rad] (1 deg)
+  sim::AzimuthStep azimuth_step{sim::AzimuthStep::FromDegrees(1.0)};  ///< Main-rotor azimuth step (1 deg).
   sim::IntegrationMethod method{sim::IntegrationMethod::kRk4};
   int max_iterations{30};
   double force_tolerance{2e-4};   ///< Converged when |F| < tol * weight ...

@@ -7,25 +7,25 @@
 #include <Eigen/Eigenvalues>
 #include <stdexcept>
 
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
-#include "hfm/io/config_file.h"
+#include "common/error.h"
+#include "common/units.h"
+#include "common/config_file.h"
 
 namespace hfm::vehicle {
 namespace {
 
-using io::ConfigSection;
-using io::Range;
+using common::ConfigSection;
+using common::Range;
 
 std::string ReadWholeFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open file");
+  if (!in) throw common::InputError(path + ": cannot open file");
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
 }
 
-// Runs a component's Validate() and turns its message into an InputError naming the section.
+// Runs a component's Validate() and turns its message into an common::InputError naming the section.
 template <typename Config>
 void ValidateIn(const ConfigSection& s, const Config& c) {
   try {
@@ -35,7 +35,7 @@ void ValidateIn(const ConfigSection& s, const Config& c) {
   }
 }
 
-rotor::RotorConfig ReadRotor(const io::ConfigDocument& doc, const std::string& section_name,
+rotor::RotorConfig ReadRotor(const common::ConfigDocument& doc, const std::string& section_name,
                              std::shared_ptr<const aero::AerofoilTable>* aerofoil,
                              std::string* aerofoil_path) {
   const ConfigSection& s = doc.Section(section_name);
@@ -46,7 +46,7 @@ rotor::RotorConfig ReadRotor(const io::ConfigDocument& doc, const std::string& s
   r.radius = s.GetDouble("radius_m", Range::OpenClosed(0.0, 50.0));
   r.root_cutout = s.GetDouble("root_cutout_r_over_R", Range::ClosedOpen(0.0, 0.9));
   r.chord = s.GetDouble("chord_m", Range::Open(0.0, 5.0));
-  r.twist = DegToRad(s.GetDouble("twist_deg", Range::Open(-45.0, 45.0)));
+  r.twist = common::DegToRad(s.GetDouble("twist_deg", Range::Open(-45.0, 45.0)));
   r.hinge_offset = s.GetDouble("hinge_offset_m", Range::ClosedOpen(0.0, 0.5 * r.radius));
   r.blade_mass = s.GetDouble("blade_mass_kg", Range::OpenClosed(0.0, 2000.0));
   r.flap_spring = s.GetDouble("flap_spring_n_m_per_rad", Range::NonNegative());
@@ -91,7 +91,7 @@ std::uint64_t HashBytes(const std::string& bytes, std::uint64_t seed) {
 }
 
 AircraftConfig LoadAircraftConfig(const std::string& path) {
-  const io::ConfigDocument doc = io::ConfigDocument::ParseFile(path);
+  const common::ConfigDocument doc = common::ConfigDocument::ParseFile(path);
   AircraftConfig a;
   a.source_path = path;
 
@@ -137,11 +137,11 @@ AircraftConfig LoadAircraftConfig(const std::string& path) {
     sc.chord_axis_B = ss.GetVector3("chord_axis_B");
     sc.normal_B = ss.GetVector3("normal_B");
     sc.area = ss.GetDouble("area_m2", Range::OpenClosed(0.0, 1000.0));
-    sc.lift_curve_slope = ss.GetDouble("lift_curve_slope_per_rad", Range::Open(0.0, 2.0 * kPi));
+    sc.lift_curve_slope = ss.GetDouble("lift_curve_slope_per_rad", Range::Open(0.0, 2.0 * common::kPi));
     sc.zero_lift_drag = ss.GetDouble("zero_lift_drag", Range::Closed(0.0, 1.0));
     sc.aspect_ratio = ss.GetDouble("aspect_ratio", Range::OpenClosed(0.0, 50.0));
     sc.oswald_efficiency = ss.GetDouble("oswald_efficiency", Range::OpenClosed(0.0, 1.0));
-    sc.incidence = DegToRad(ss.GetDouble("incidence_deg", Range::Closed(-30.0, 30.0)));
+    sc.incidence = common::DegToRad(ss.GetDouble("incidence_deg", Range::Closed(-30.0, 30.0)));
     ValidateIn(ss, sc);
     a.surfaces.push_back(sc);
   }

@@ -1,5 +1,5 @@
 // The aircraft definition: typed, validated, SI inside. Read once from an aircraft file
-// (format: hfm/io/config_file.h) by LoadAircraftConfig; units are in the key names there and
+// (format: common/config_file.h) by LoadAircraftConfig; units are in the key names there and
 // converted here, once. Unknown, missing and out-of-range keys are errors naming the file,
 // the line, the key, the value and the expected range.
 //
@@ -47,7 +47,7 @@ struct AircraftConfig {
   std::uint64_t definition_hash{};
 };
 
-/// Reads and validates an aircraft file. Throws hfm::InputError.
+/// Reads and validates an aircraft file. Throws common::InputError.
 AircraftConfig LoadAircraftConfig(const std::string& path);
 
 /// FNV-1a 64-bit hash of a byte string, continuing from `seed`.

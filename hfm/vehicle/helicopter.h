@@ -78,7 +78,7 @@ struct Evaluation {
 class Helicopter final {
  public:
   explicit Helicopter(AircraftConfig config);
-  /// Reads an aircraft file (see hfm/vehicle/aircraft_config.h); throws hfm::InputError.
+  /// Reads an aircraft file (see hfm/vehicle/aircraft_config.h); throws common::InputError.
   static Helicopter FromFile(const std::string& path);
 
   const AircraftConfig& config() const { return config_; }

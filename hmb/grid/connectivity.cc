@@ -4,7 +4,7 @@
 #include <limits>
 #include <sstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/metrics.h"
 #include "hmb/grid/multiblock_grid.h"
 
@@ -216,7 +216,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
                << ": non-positive volume " << v
                << " m^3 (inverted or degenerate cell; check that the block's i, j, k directions "
                   "are right-handed)";
-            throw hfm::InputError(os.str());
+            throw common::InputError(os.str());
           }
         }
     // 2. Patches cover each face exactly once.
@@ -229,7 +229,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
       for (int p : b.PatchesOfFace(face)) {
         const FacePatch& P = b.patches()[static_cast<std::size_t>(p)];
         if (P.nodes.intersect(fb) != P.nodes || P.nodes.length(d) != 1 || P.nodes.empty()) {
-          throw hfm::InputError("hmb grid: " + BlockLabel(b) + " face " + FaceName(face) +
+          throw common::InputError("hmb grid: " + BlockLabel(b) + " face " + FaceName(face) +
                                 ": patch " + P.nodes.ToString() + " is not on the face " +
                                 fb.ToString());
         }
@@ -245,7 +245,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
             cell[d] = FaceIsMax(face) ? n[d] - 1 : 0;
             cell[t[0]] = u;
             cell[t[1]] = v;
-            throw hfm::InputError("hmb grid: " + BlockLabel(b) + " face " + FaceName(face) +
+            throw common::InputError("hmb grid: " + BlockLabel(b) + " face " + FaceName(face) +
                                   ": face of cell " + ToString(cell) +
                                   (c == 0 ? " is not covered by any patch"
                                           : " is covered by " + std::to_string(c) + " patches"));
@@ -258,7 +258,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
                                 " patch " + P.nodes.ToString();
       if (!P.is_connected()) {
         if (P.bc.type == BcType::kUnassigned)
-          throw hfm::InputError(where +
+          throw common::InputError(where +
                                 ": unmatched face without a boundary condition (no coincident "
                                 "face found; set a boundary condition or check the neighbour's "
                                 "coordinates)");
@@ -266,7 +266,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
       }
       const Connection& C = *P.connection;
       if (C.neighbor_block < 0 || C.neighbor_block >= grid.num_blocks())
-        throw hfm::InputError(where + ": connection to block " + std::to_string(C.neighbor_block) +
+        throw common::InputError(where + ": connection to block " + std::to_string(C.neighbor_block) +
                               ", but the grid has blocks 0.." +
                               std::to_string(grid.num_blocks() - 1));
       const Block& B = grid.block(C.neighbor_block);
@@ -280,7 +280,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
       const IndexBox nbface = B.FaceNodeBox(C.neighbor_face);
       if (img.intersect(nbface) != img || C.transform.perm[FaceDirection(P.face)] !=
                                               FaceDirection(C.neighbor_face)) {
-        throw hfm::InputError(where + to + ": mismatched face sizes: the patch (" +
+        throw common::InputError(where + to + ": mismatched face sizes: the patch (" +
                               std::to_string(P.nodes.lengths()[0]) + "x" +
                               std::to_string(P.nodes.lengths()[1]) + "x" +
                               std::to_string(P.nodes.lengths()[2]) + " nodes) maps to " +
@@ -295,7 +295,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
             Q.connection->transform == C.transform.Inverse())
           partner = true;
       if (!partner)
-        throw hfm::InputError(where + to + ": the neighbour has no patch " + img.ToString() +
+        throw common::InputError(where + to + ": the neighbour has no patch " + img.ToString() +
                               " connected back with the inverse transform (mismatched face "
                               "sizes or one-sided connection)");
       const double tol = options.rel_tol * std::min(MinEdgeNearPatch(b, P.face, P.nodes),
@@ -306,10 +306,10 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options) 
         std::ostringstream os;
         os << where << to << ": connected nodes do not coincide (max distance " << e
            << " m, tolerance " << tol << " m)";
-        throw hfm::InputError(os.str());
+        throw common::InputError(os.str());
       }
       if (B.num_cells(FaceDirection(C.neighbor_face)) < options.ghost_width)
-        throw hfm::InputError(where + to + ": the neighbour is " +
+        throw common::InputError(where + to + ": the neighbour is " +
                               std::to_string(B.num_cells(FaceDirection(C.neighbor_face))) +
                               " cells thick normal to the face, but the ghost width " +
                               std::to_string(options.ghost_width) + " needs at least that many");

@@ -3,7 +3,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/multiblock_grid.h"
 
 namespace hmb::grid {
@@ -12,7 +12,7 @@ void WriteConnectivityFile(const std::string& path, const MultiBlockGrid& grid) 
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    if (!out) throw hfm::InputError("hmb connectivity file '" + path + "': cannot open for writing");
+    if (!out) throw common::InputError("hmb connectivity file '" + path + "': cannot open for writing");
     out << "# hmb multi-block connectivity: node index ranges, faces IMin..KMax\n";
     out << "hmb_connectivity 1\n";
     out << "blocks " << grid.num_blocks() << "\n";
@@ -43,21 +43,21 @@ void WriteConnectivityFile(const std::string& path, const MultiBlockGrid& grid) 
           out << "\n";
         }
       }
-    if (!out) throw hfm::InputError("hmb connectivity file '" + path + "': write failed");
+    if (!out) throw common::InputError("hmb connectivity file '" + path + "': write failed");
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw hfm::InputError("hmb connectivity file '" + path + "': cannot rename " + tmp);
+    throw common::InputError("hmb connectivity file '" + path + "': cannot rename " + tmp);
 }
 
 void ReadConnectivityFile(const std::string& path, MultiBlockGrid& grid) {
   std::ifstream in(path);
-  if (!in) throw hfm::InputError("hmb connectivity file '" + path + "': cannot open");
+  if (!in) throw common::InputError("hmb connectivity file '" + path + "': cannot open");
   std::vector<std::vector<FacePatch>> patches(static_cast<std::size_t>(grid.num_blocks()));
   std::string line;
   int lineno = 0;
   bool have_magic = false;
   auto fail = [&](const std::string& what) {
-    throw hfm::InputError("hmb connectivity file '" + path + "' line " + std::to_string(lineno) +
+    throw common::InputError("hmb connectivity file '" + path + "' line " + std::to_string(lineno) +
                           ": " + what);
   };
   auto read_block = [&](std::istringstream& is) {
@@ -146,7 +146,7 @@ void ReadConnectivityFile(const std::string& path, MultiBlockGrid& grid) {
       fail("unknown keyword '" + key + "' (expected blocks, block, bc or conn)");
     }
   }
-  if (!have_magic) throw hfm::InputError("hmb connectivity file '" + path + "': empty or not a connectivity file");
+  if (!have_magic) throw common::InputError("hmb connectivity file '" + path + "': empty or not a connectivity file");
   for (int b = 0; b < grid.num_blocks(); ++b)
     grid.mutable_block(b).mutable_patches() = patches[static_cast<std::size_t>(b)];
 }

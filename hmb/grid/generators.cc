@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hmb::grid {
 
@@ -130,11 +130,11 @@ MultiBlockGrid MakeMultiBlockBox(const BoxConfig& c, IntVect blocks_per_dir, dou
     if (perturb > 0.0) {
       double f = 1.0;
       for (int d = 0; d < 3; ++d)
-        if (c.num_cells[d] > 1) f *= std::sin(hfm::kPi * xi[d]);
+        if (c.num_cells[d] > 1) f *= std::sin(common::kPi * xi[d]);
       for (int d = 0; d < 3; ++d) {
         if (c.num_cells[d] == 1) continue;
         const double h = (c.hi[d] - c.lo[d]) / c.num_cells[d];
-        x[d] += perturb * h * f * std::sin(2.0 * hfm::kPi * xi[(d + 1) % 3] + 0.5);
+        x[d] += perturb * h * f * std::sin(2.0 * common::kPi * xi[(d + 1) % 3] + 0.5);
       }
     }
     return x;
@@ -271,7 +271,7 @@ MultiBlockGrid MakeCylinderOGrid(const CylinderOGridConfig& c) {
     for (int j = 0; j <= n[1]; ++j)
       for (int i = 0; i <= n[0]; ++i) {
         const int ii = i == n[0] ? 0 : i;  // exact wrap
-        const double theta = -2.0 * hfm::kPi * ii / n[0];  // clockwise: right-handed cells
+        const double theta = -2.0 * common::kPi * ii / n[0];  // clockwise: right-handed cells
         nodes.emplace_back(r[static_cast<std::size_t>(j)] * std::cos(theta),
                            r[static_cast<std::size_t>(j)] * std::sin(theta), z[static_cast<std::size_t>(k)]);
       }

@@ -56,7 +56,7 @@ struct ValidationOptions {
   double rel_tol{1e-6};
 };
 
-/// Checks the grid; throws hfm::InputError naming block, face and cell on the first problem:
+/// Checks the grid; throws common::InputError naming block, face and cell on the first problem:
 /// positive cell volumes (hexahedron, see metrics.h), faces fully covered by non-overlapping
 /// patches, every unconnected patch has a boundary condition, connections are symmetric
 /// (the neighbour patch points back with the inverse transform), sizes match, the transform
@@ -77,7 +77,7 @@ void ValidateGrid(const MultiBlockGrid& grid, const ValidationOptions& options =
 /// with node index ranges, faces spelt IMin..KMax and bc types as BcTypeName. `conn` lines
 /// are written for both sides.
 void WriteConnectivityFile(const std::string& path, const MultiBlockGrid& grid);
-/// Replaces the patches of every block of grid by those of the file. Throws hfm::InputError
+/// Replaces the patches of every block of grid by those of the file. Throws common::InputError
 /// naming the file and line on any problem (unknown keyword, block size mismatch, ...).
 void ReadConnectivityFile(const std::string& path, MultiBlockGrid& grid);
 

@@ -7,8 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "hfm/core/error.h"
-#include "hmb/io/atomic_file.h"
+#include "common/error.h"
+#include "common/file_io.h"
 
 namespace hmb::io {
 
@@ -35,7 +35,7 @@ struct Bytes {
   template <class T>
   T Get(const std::string& what) {
     if (left() < sizeof(T)) {
-      throw hfm::InputError(Where(path) + ": truncated: expected " + what + " at byte " +
+      throw common::InputError(Where(path) + ": truncated: expected " + what + " at byte " +
                             std::to_string(pos) + ", found end of file (" +
                             std::to_string(data.size()) + " bytes)");
     }
@@ -48,7 +48,7 @@ struct Bytes {
 
 std::vector<char> Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw hfm::InputError(Where(path) + ": cannot open");
+  if (!in) throw common::InputError(Where(path) + ": cannot open");
   return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
@@ -58,7 +58,7 @@ grid::Block MakeBlock(const std::string& path, int b, const grid::IntVect& dims2
   const grid::IntVect nodes{dims2d[0], dims2d[1], two_d ? 2 : dims2d[2]};
   for (int d = 0; d < 3; ++d)
     if (nodes[d] < 2)
-      throw hfm::InputError(Where(path) + " block " + std::to_string(b + 1) +
+      throw common::InputError(Where(path) + " block " + std::to_string(b + 1) +
                             ": needs at least 2 nodes per direction, found " + grid::ToString(dims2d));
   std::vector<Eigen::Vector3d> pts;
   const std::size_t n = x.size();
@@ -73,7 +73,7 @@ grid::Block MakeBlock(const std::string& path, int b, const grid::IntVect& dims2
 void CheckDims(const std::string& path, int b, const grid::IntVect& d, int ndim) {
   for (int e = 0; e < ndim; ++e)
     if (d[e] <= 0)
-      throw hfm::InputError(Where(path) + " block " + std::to_string(b + 1) +
+      throw common::InputError(Where(path) + " block " + std::to_string(b + 1) +
                             ": non-positive dimensions " + grid::ToString(d) +
                             " (expected ni, nj, nk >= 2 nodes)");
 }
@@ -95,7 +95,7 @@ bool TryFortran(Bytes& in, bool swap, const Plot3dReadOptions& opt, grid::MultiB
   if (md == 12 * nb) ndim = 3;
   else if (md == 8 * nb) ndim = 2;
   else
-    throw hfm::InputError(Where(in.path) + ": record-marker mismatch in the dimensions record: expected " +
+    throw common::InputError(Where(in.path) + ": record-marker mismatch in the dimensions record: expected " +
                           std::to_string(12 * nb) + " (3D) or " + std::to_string(8 * nb) +
                           " (2D) bytes for " + std::to_string(nb) + " blocks, found " + std::to_string(md));
   std::vector<grid::IntVect> dims(static_cast<std::size_t>(nb), {1, 1, 1});
@@ -104,7 +104,7 @@ bool TryFortran(Bytes& in, bool swap, const Plot3dReadOptions& opt, grid::MultiB
     CheckDims(in.path, b, dims[static_cast<std::size_t>(b)], ndim);
   }
   if (in.Get<std::int32_t>("record marker") != md)
-    throw hfm::InputError(Where(in.path) + ": record-marker mismatch after the dimensions record");
+    throw common::InputError(Where(in.path) + ": record-marker mismatch after the dimensions record");
   info.encoding = Plot3dEncoding::kFortranUnformatted;
   info.two_dimensional = ndim == 2;
   info.big_endian = swap;
@@ -118,7 +118,7 @@ bool TryFortran(Bytes& in, bool swap, const Plot3dReadOptions& opt, grid::MultiB
     else if (m == ndim * n * 8 + n * 4) dbl = ib = true;
     else if (m == ndim * n * 4 + n * 4) ib = true;
     else
-      throw hfm::InputError(Where(in.path) + " block " + std::to_string(b + 1) +
+      throw common::InputError(Where(in.path) + " block " + std::to_string(b + 1) +
                             ": record-marker mismatch: expected " + std::to_string(ndim * n * 8) +
                             " (double) or " + std::to_string(ndim * n * 4) + " (single) bytes for " +
                             grid::ToString(d) + " nodes, found " + std::to_string(m));
@@ -135,13 +135,13 @@ bool TryFortran(Bytes& in, bool swap, const Plot3dReadOptions& opt, grid::MultiB
       for (std::int64_t p = 0; p < n; ++p) (void)in.Get<std::int32_t>("iblank");
     const auto me = in.Get<std::int32_t>("closing record marker of block " + std::to_string(b + 1));
     if (me != m)
-      throw hfm::InputError(Where(in.path) + " block " + std::to_string(b + 1) +
+      throw common::InputError(Where(in.path) + " block " + std::to_string(b + 1) +
                             ": record-marker mismatch: opening " + std::to_string(m) + ", closing " +
                             std::to_string(me));
     out.AddBlock(MakeBlock(in.path, b, d, ndim == 2, c[0], c[1], c[2], opt.span_2d));
   }
   if (in.left() != 0)
-    throw hfm::InputError(Where(in.path) + ": " + std::to_string(in.left()) +
+    throw common::InputError(Where(in.path) + ": " + std::to_string(in.left()) +
                           " bytes of trailing data after " + std::to_string(nb) + " blocks");
   return true;
 }
@@ -212,14 +212,14 @@ grid::MultiBlockGrid ReadAscii(const std::string& path, const std::vector<char>&
       if (ch == 'D' || ch == 'd') ch = 'e';
     const double v = std::strtod(t.c_str(), &end);
     if (end == t.c_str() || *end != '\0')
-      throw hfm::InputError(Where(path) + ": ASCII: expected a number, found '" + t + "' (token " +
+      throw common::InputError(Where(path) + ": ASCII: expected a number, found '" + t + "' (token " +
                             std::to_string(tok.size() + 1) + ")");
     tok.push_back(v);
   }
-  if (tok.empty()) throw hfm::InputError(Where(path) + ": empty file");
+  if (tok.empty()) throw common::InputError(Where(path) + ": empty file");
   const int nb = static_cast<int>(tok[0]);
   if (nb <= 0 || tok[0] != nb)
-    throw hfm::InputError(Where(path) + ": expected a positive number of blocks, found " + std::to_string(tok[0]));
+    throw common::InputError(Where(path) + ": expected a positive number of blocks, found " + std::to_string(tok[0]));
   for (int ndim : {3, 2}) {
     if (tok.size() < static_cast<std::size_t>(1 + ndim * nb)) continue;
     std::int64_t total = 0;
@@ -265,7 +265,7 @@ grid::MultiBlockGrid ReadAscii(const std::string& path, const std::vector<char>&
     CheckDims(path, b, d, 3);
     total += static_cast<std::int64_t>(d[0]) * d[1] * d[2];
   }
-  throw hfm::InputError(Where(path) + ": ASCII: expected " + std::to_string(1 + 3 * nb + 3 * total) +
+  throw common::InputError(Where(path) + ": ASCII: expected " + std::to_string(1 + 3 * nb + 3 * total) +
                         " numbers for " + std::to_string(nb) + " 3D blocks (" + std::to_string(total) +
                         " nodes), found " + std::to_string(tok.size()) + " (truncated or not a Plot3D grid)");
 }
@@ -287,7 +287,7 @@ grid::MultiBlockGrid ReadPlot3d(const std::string& path, const Plot3dReadOptions
                                 Plot3dFileInfo* info_out) {
   Plot3dFileInfo info;
   Bytes in{path, Slurp(path)};
-  if (in.data.empty()) throw hfm::InputError(Where(path) + ": empty file");
+  if (in.data.empty()) throw common::InputError(Where(path) + ": empty file");
   grid::MultiBlockGrid g;
   if (LooksAscii(in.data)) {
     g = ReadAscii(path, in.data, opt, info);
@@ -308,7 +308,7 @@ grid::MultiBlockGrid ReadPlot3d(const std::string& path, const Plot3dReadOptions
       done = TryCBinary(in, swap, opt, g, info);
     }
     if (!done)
-      throw hfm::InputError(Where(path) + ": not a Plot3D multi-block grid in any known encoding "
+      throw common::InputError(Where(path) + ": not a Plot3D multi-block grid in any known encoding "
                             "(ASCII, Fortran unformatted, C binary; the file size " +
                             std::to_string(in.data.size()) +
                             " bytes matches no block dimensions: truncated?)");
@@ -319,7 +319,7 @@ grid::MultiBlockGrid ReadPlot3d(const std::string& path, const Plot3dReadOptions
 
 void WritePlot3d(const std::string& path, const grid::MultiBlockGrid& grid,
                  const Plot3dWriteOptions& opt) {
-  AtomicFile f(path);
+  common::AtomicFile f(path);
   auto& out = f.stream();
   const int nb = grid.num_blocks();
   if (opt.encoding == Plot3dEncoding::kAscii) {
@@ -354,7 +354,7 @@ void WritePlot3d(const std::string& path, const grid::MultiBlockGrid& grid,
   for (const auto& b : grid.blocks()) {
     const std::int64_t bytes = 3 * static_cast<std::int64_t>(b.nodes().size()) * w;
     if (fortran && bytes > 0x7fffffff)
-      throw hfm::InputError(Where(path) + " block " + std::to_string(b.id() + 1) +
+      throw common::InputError(Where(path) + " block " + std::to_string(b.id() + 1) +
                             ": too large for one 4-byte-marker record; use kCBinary");
     marker(bytes);
     for (int e = 0; e < 3; ++e)

@@ -43,7 +43,7 @@ void WritePlot3d(const std::string& path, const grid::MultiBlockGrid& grid,
 /// Reads a Plot3D multi-block grid, auto-detecting the encoding, precision, endianness,
 /// 2D/3D and iblank. Blocks get ids 0..n-1 in file order and BcType::kUnassigned faces
 /// (call grid::FindConnectivity / ReadConnectivityFile and set boundary conditions).
-/// Throws hfm::InputError naming the file, the block, what was expected and what was found
+/// Throws common::InputError naming the file, the block, what was expected and what was found
 /// (truncated file, non-positive dimensions, record-marker mismatch, trailing data).
 grid::MultiBlockGrid ReadPlot3d(const std::string& path, const Plot3dReadOptions& options = {},
                                 Plot3dFileInfo* info = nullptr);

@@ -5,7 +5,7 @@
 #include <limits>
 #include <sstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/metrics.h"
 #include "hmb/parallel/abort.h"
 

@@ -45,7 +45,7 @@ struct ProbeLocation {
 class ProbeRecorder {
  public:
   /// Collective. Locates the probes; rank 0 creates (truncates) csv_path and writes the
-  /// header. Throws hfm::InputError on all ranks for a probe outside the grid.
+  /// header. Throws common::InputError on all ranks for a probe outside the grid.
   ProbeRecorder(const std::string& csv_path, const grid::MultiBlockGrid& grid,
                 const parallel::BlockDistribution& dist, std::vector<ProbePoint> probes,
                 std::vector<ProbeQuantity> quantities, MPI_Comm comm);

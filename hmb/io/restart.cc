@@ -4,8 +4,8 @@
 #include <fstream>
 #include <memory>
 
-#include "hfm/core/error.h"
-#include "hmb/io/atomic_file.h"
+#include "common/error.h"
+#include "common/file_io.h"
 #include "hmb/parallel/abort.h"
 
 namespace hmb::io {
@@ -88,10 +88,10 @@ void WriteRestart(const std::string& path, const grid::MultiBlockGrid& grid,
   }
   parallel::ThrowIfAnyRankFailed(comm, error);
   const Parents par = CalcParents(grid);
-  std::unique_ptr<AtomicFile> file;
+  std::unique_ptr<common::AtomicFile> file;
   if (rank == 0) {
     try {
-      file = std::make_unique<AtomicFile>(path);
+      file = std::make_unique<common::AtomicFile>(path);
     } catch (const std::exception& e) {
       error = e.what();
     }
@@ -171,10 +171,10 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
   std::string error;
   try {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw hfm::InputError("restart '" + path + "': cannot open");
+    if (!in) throw common::InputError("restart '" + path + "': cannot open");
     auto get = [&](void* p, std::size_t n, const std::string& what) {
       in.read(static_cast<char*>(p), static_cast<std::streamsize>(n));
-      if (!in) throw hfm::InputError("restart '" + path + "': truncated while reading " + what);
+      if (!in) throw common::InputError("restart '" + path + "': truncated while reading " + what);
     };
     auto get_u32 = [&](const std::string& what) {
       std::uint32_t v;
@@ -183,17 +183,17 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
     };
     auto get_str = [&](const std::string& what) {
       const std::uint32_t n = get_u32(what);
-      if (n > 4096) throw hfm::InputError("restart '" + path + "': corrupt " + what + " length " + std::to_string(n));
+      if (n > 4096) throw common::InputError("restart '" + path + "': corrupt " + what + " length " + std::to_string(n));
       std::string s(n, '\0');
       get(s.data(), n, what);
       return s;
     };
     char magic[8];
     get(magic, 8, "the magic number");
-    if (std::memcmp(magic, kMagic, 8) != 0) throw hfm::InputError("restart '" + path + "': not an hmb restart file (bad magic)");
+    if (std::memcmp(magic, kMagic, 8) != 0) throw common::InputError("restart '" + path + "': not an hmb restart file (bad magic)");
     const std::uint32_t version = get_u32("the version");
     if (version != kRestartVersion)
-      throw hfm::InputError("restart '" + path + "': version " + std::to_string(version) +
+      throw common::InputError("restart '" + path + "': version " + std::to_string(version) +
                             ", this build reads version " + std::to_string(kRestartVersion));
     const std::uint32_t nf = get_u32("the field count"), ns = get_u32("the scalar count"),
                         np = get_u32("the block count");
@@ -210,14 +210,14 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
     }
     const Parents par = CalcParents(grid);
     if (np != par.dims.size())
-      throw hfm::InputError("restart '" + path + "': file has " + std::to_string(np) +
+      throw common::InputError("restart '" + path + "': file has " + std::to_string(np) +
                             " (original) blocks, the grid " + std::to_string(par.dims.size()));
     for (std::uint32_t p = 0; p < np; ++p) {
       std::int32_t d[3];
       get(d, 12, "block dimensions");
       const grid::IntVect fd{d[0], d[1], d[2]};
       if (fd != par.dims[p])
-        throw hfm::InputError("restart '" + path + "': block " + std::to_string(p) + " has " +
+        throw common::InputError("restart '" + path + "': block " + std::to_string(p) + " has " +
                               grid::ToString(fd) + " cells in the file, " + grid::ToString(par.dims[p]) +
                               " in the grid");
     }
@@ -234,10 +234,10 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
       std::uint32_t fi = nf;
       for (std::uint32_t f = 0; f < nf; ++f)
         if (ffile[f].first == rf.name) fi = f;
-      if (fi == nf) throw hfm::InputError("restart '" + path + "': no field '" + rf.name + "' in the file");
+      if (fi == nf) throw common::InputError("restart '" + path + "': no field '" + rf.name + "' in the file");
       const int nc = static_cast<int>(ffile[fi].second);
       if (!rf.field || rf.field->ncomp() != nc)
-        throw hfm::InputError("restart '" + path + "': field '" + rf.name + "' has " + std::to_string(nc) +
+        throw common::InputError("restart '" + path + "': field '" + rf.name + "' has " + std::to_string(nc) +
                               " components in the file, " + std::to_string(rf.field ? rf.field->ncomp() : 0) +
                               " in the FieldSet");
       std::streamoff po = field_offset[fi];
@@ -254,7 +254,7 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
           std::uint64_t sum;
           get(&sum, 8, "the checksum of field '" + rf.name + "' block " + std::to_string(p));
           if (sum != Fnv1a64(buf.data(), count * 8))
-            throw hfm::InputError("restart '" + path + "': checksum mismatch in field '" + rf.name +
+            throw common::InputError("restart '" + path + "': checksum mismatch in field '" + rf.name +
                                   "' block " + std::to_string(p) + " (corrupt file)");
           for (int b : par.blocks[p]) {
             if (dist.owner(b) != rank) continue;
@@ -275,7 +275,7 @@ std::map<std::string, double> ReadRestart(const std::string& path, const grid::M
     in.seekg(off);
     char end[8];
     get(end, 8, "the end marker");
-    if (std::memcmp(end, kEnd, 8) != 0) throw hfm::InputError("restart '" + path + "': bad end marker (corrupt file)");
+    if (std::memcmp(end, kEnd, 8) != 0) throw common::InputError("restart '" + path + "': bad end marker (corrupt file)");
   } catch (const std::exception& e) {
     error = e.what();
   }

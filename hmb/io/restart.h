@@ -42,7 +42,7 @@ void WriteRestart(const std::string& path, const grid::MultiBlockGrid& grid,
 
 /// Collective. Fills the interior cells of each named field (the FieldSets must exist, with
 /// the file's ncomp) and returns the scalars. The grid may be split differently from the
-/// one written, but its parent blocks must have the file's sizes. Throws hfm::InputError on
+/// one written, but its parent blocks must have the file's sizes. Throws common::InputError on
 /// every rank (file, field, block named) on a bad version, size mismatch, missing field,
 /// truncation or checksum mismatch.
 std::map<std::string, double> ReadRestart(const std::string& path,

@@ -5,8 +5,8 @@
 #include <iomanip>
 #include <sstream>
 
-#include "hfm/core/error.h"
-#include "hmb/io/atomic_file.h"
+#include "common/error.h"
+#include "common/file_io.h"
 #include "hmb/parallel/abort.h"
 
 namespace hmb::io {
@@ -20,7 +20,7 @@ void WriteVts(const std::string& path, const grid::Block& b, const parallel::Blo
                              std::to_string(n[2]);
   const std::uint64_t ncell = static_cast<std::uint64_t>(b.cell_count());
   const std::uint64_t npts = b.nodes().size();
-  AtomicFile f(path);
+  common::AtomicFile f(path);
   auto& out = f.stream();
   out << "<?xml version=\"1.0\"?>\n"
       << "<VTKFile type=\"StructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
@@ -103,7 +103,7 @@ std::string WriteVtkMultiBlock(const std::string& directory, const std::string& 
   const std::string vtm = (dir / (basename + ".vtm")).string();
   if (rank == 0) {
     try {
-      AtomicFile f(vtm);
+      common::AtomicFile f(vtm);
       auto& out = f.stream();
       out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" "
              "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<vtkMultiBlockDataSet>\n";

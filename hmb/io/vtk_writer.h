@@ -31,7 +31,7 @@ struct VtkCellArray {
 
 /// Writes <directory>/<basename>.vtm and <directory>/<basename>/block_<id>.vts. Collective
 /// over comm; the directory is created if needed. `time` goes into the files' TimeValue [s].
-/// Throws hfm::InputError on every rank if any rank failed (bad array, unwritable file).
+/// Throws common::InputError on every rank if any rank failed (bad array, unwritable file).
 /// Returns the path of the .vtm.
 std::string WriteVtkMultiBlock(const std::string& directory, const std::string& basename,
                                const grid::MultiBlockGrid& grid,

@@ -1,6 +1,6 @@
 // Loads that the flow puts on the no-slip walls of one family: the resultant force and its
 // moment about a point, integrated face by face from FlowSolver::SampleWall (pressure and
-// viscous shear). Non-dimensional (hfm/core/hmb_nondim.h: force by rho_ref V_ref^2 L_ref^2,
+// viscous shear). Non-dimensional (common/hmb_nondim.h: force by rho_ref V_ref^2 L_ref^2,
 // moment by that times L_ref), in the axes of the grid's node coordinates (the CFD frame G).
 //
 // Pressure enters as the gauge pressure p - p_gauge (for a closed wall a constant drops out;

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hmb::parallel {
 
@@ -48,7 +48,7 @@ void ThrowIfAnyRankFailed(MPI_Comm comm, const std::string& local_error) {
   std::vector<char> buf(static_cast<std::size_t>(len) + 1, '\0');
   if (rank == lowest) local_error.copy(buf.data(), local_error.size());
   MPI_Bcast(buf.data(), len, MPI_CHAR, lowest, comm);
-  throw hfm::InputError("rank " + std::to_string(lowest) + ": " + std::string(buf.data(), static_cast<std::size_t>(len)));
+  throw common::InputError("rank " + std::to_string(lowest) + ": " + std::string(buf.data(), static_cast<std::size_t>(len)));
 }
 
 }  // namespace hmb::parallel

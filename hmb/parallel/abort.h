@@ -16,7 +16,7 @@ namespace hmb::parallel {
 /// Collective: true iff local_ok is true on every rank of comm.
 bool AllRanksOk(MPI_Comm comm, bool local_ok);
 
-/// Collective: if any rank has a non-empty local_error, every rank throws hfm::InputError
+/// Collective: if any rank has a non-empty local_error, every rank throws common::InputError
 /// with the message of the lowest failing rank (prefixed "rank R: "). Use after validating
 /// input on all ranks so that all throw together instead of deadlocking.
 void ThrowIfAnyRankFailed(MPI_Comm comm, const std::string& local_error);

@@ -2,7 +2,7 @@
 // hmb::grid, distributed with hmb::parallel (seed paper Section 2.2, eqs. (1)-(2)).
 //
 // Variables are non-dimensional (hmb/numerics/gas.h; the reference values are those of
-// hfm/core/hmb_nondim.h: rho_ref, V_ref, L_ref, pressure by rho_ref V_ref^2). Node
+// common/hmb_nondim.h: rho_ref, V_ref, L_ref, pressure by rho_ref V_ref^2). Node
 // coordinates of the grid are taken as non-dimensional (x / L_ref).
 //
 // Residual R(W) = sum over the faces of (F_c - F_v) . S with

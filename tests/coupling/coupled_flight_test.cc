@@ -13,7 +13,7 @@
 
 #include "child_process.h"
 #include "coupling/remote_loads_source.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/trim/trimmer.h"
 
 using coupling::testing::ChildProcess;
@@ -231,7 +231,7 @@ TEST_CASE("hybrid trim with its loads from the surrogate server over the bridge"
   const auto heli = hfm::vehicle::Helicopter::FromFile(kAircraft);
   const hfm::vehicle::Environment env;
   hfm::trim::TrimConfig cfg;
-  cfg.azimuth_step = hfm::DegToRad(5.0);
+  cfg.azimuth_step = hfm::sim::AzimuthStep::FromDegrees(5.0);
   hfm::trim::TrimCondition cond;
   cond.speed = 10.0;
   const hfm::trim::TrimResult full = hfm::trim::CalcTrim(heli, env, cond, cfg);
@@ -245,8 +245,8 @@ TEST_CASE("hybrid trim with its loads from the surrogate server over the bridge"
   cc.identity = "hybrid trim test";
   coupling::RemoteLoadsSource remote(heli, env, cfg.azimuth_step, cc);
   hfm::trim::TrimResult start = full;
-  start.variables[0] += hfm::DegToRad(0.5);
-  start.variables[2] -= hfm::DegToRad(0.3);
+  start.variables[0] += common::DegToRad(0.5);
+  start.variables[2] -= common::DegToRad(0.3);
   const hfm::trim::TrimResult hybrid = hfm::trim::CalcHybridTrim(heli, env, start, remote, cfg);
   remote.Shutdown();
   INFO(hybrid.message);
@@ -255,7 +255,7 @@ TEST_CASE("hybrid trim with its loads from the surrogate server over the bridge"
   CHECK(hybrid.variables[4] == full.variables[4]);
   // Back at the full trim's controls (loads held per step vs per stage: O(dt) difference).
   for (int i : {0, 1, 2, 5})
-    CHECK(std::abs(hybrid.variables[i] - full.variables[i]) < hfm::DegToRad(0.05));
+    CHECK(std::abs(hybrid.variables[i] - full.variables[i]) < common::DegToRad(0.05));
   CHECK(server.Wait(20.0) == 0);
 }
 

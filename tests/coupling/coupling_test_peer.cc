@@ -73,7 +73,7 @@ class TestHandler final : public StepHandler {
   }
   void ReadCheckpoint(const std::string& tag, int64_t, double) override {
     const std::string path = dir_ + "/" + tag + ".peer";
-    if (!std::ifstream(path)) throw hfm::InputError("no checkpoint file '" + path + "'");
+    if (!std::ifstream(path)) throw common::InputError("no checkpoint file '" + path + "'");
   }
 
  private:

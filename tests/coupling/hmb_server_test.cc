@@ -62,15 +62,15 @@ std::vector<std::string> MpiArgs(int np, const std::string& case_path) {
 SessionAgreement Agreement() {
   SessionAgreement a;
   a.dt = kDtNd / kVref;  // dt_nd * t_ref [s]
-  hfm::HmbReference r;  // the "generic" reference of the case file
-  r.frame = hfm::HmbNondimFrame::kWindTunnel;
+  common::HmbReference r;  // the "generic" reference of the case file
+  r.frame = common::HmbNondimFrame::kWindTunnel;
   r.length = 1.0;
   r.velocity = kVref;
   r.density = 1.225;
   r.rotor_radius = 1.0;
   r.tip_speed = kVref;
   a.nondim = r;
-  a.grid_frame = hfm::MakeHmbGridFrameZUp();
+  a.grid_frame = common::MakeHmbGridFrameZUp();
   a.components = {"body"};
   a.aircraft_hash = "cylinder-test";
   return a;
@@ -106,7 +106,7 @@ ClientConfig Client(const std::string& endpoint) {
 // The body's load on the wire, back in G non-dimensional (zero roll/pitch: F_G = R_GE R_EB F_B).
 Eigen::Vector3d ToGridNd(const Eigen::Vector3d& v_B, double psi, double scale) {
   const Eigen::Matrix3d R_EB = hfm::CalcRotationEB(0.0, 0.0, psi);
-  return hfm::MakeHmbGridFrameZUp().R_GE() * (R_EB * v_B) / scale;
+  return common::MakeHmbGridFrameZUp().R_GE() * (R_EB * v_B) / scale;
 }
 
 std::map<int, std::map<std::string, double>> ReadLoadsCsv(const fs::path& p) {

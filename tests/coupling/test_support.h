@@ -14,8 +14,8 @@ namespace coupling::testing {
 inline SessionAgreement MakeTestAgreement(const std::string& hash = "sk-test-hash", double dt = 0.01) {
   SessionAgreement a;
   a.dt = dt;
-  a.nondim = hfm::MakeHmbEarthFixedReference(9.45, 21.0, 1.225);
-  a.grid_frame = hfm::MakeHmbGridFrameZUp({20.0, -5.0, 3.0});
+  a.nondim = common::MakeHmbEarthFixedReference(9.45, 21.0, 1.225);
+  a.grid_frame = common::MakeHmbGridFrameZUp({20.0, -5.0, 3.0});
   a.components = {"main_rotor", "tail_rotor", "fuselage"};
   a.aircraft_hash = hash;
   return a;

@@ -1,4 +1,4 @@
-// Test helper: runs f, expects it to throw hfm::InputError, returns the message (so tests can
+// Test helper: runs f, expects it to throw common::InputError, returns the message (so tests can
 // check what the user is told).
 #pragma once
 
@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace hfm::testing {
 
@@ -14,10 +14,10 @@ template <typename F>
 std::string ErrorOf(F&& f) {
   try {
     f();
-  } catch (const InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
-  FAIL("expected hfm::InputError");
+  FAIL("expected common::InputError");
   return {};
 }
 

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
+#include "common/error.h"
+#include "common/units.h"
 
-using hfm::DegToRad;
-using hfm::InputError;
-using hfm::kPi;
+using common::DegToRad;
+using common::InputError;
+using common::kPi;
 using hfm::aero::AerofoilTable;
 using hfm::aero::CoefficientGrid;
 using hfm::aero::SectionCoefficients;
@@ -101,16 +101,16 @@ TEST_CASE("C81 NACA 0012: node counts equal the header and the axes are as print
   // (7X, 9F7.0) format skips: its 9 Mach numbers are 0.2 .. 0.9.
   const double cm_mach[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.75, 0.8, 0.9};
   for (int j = 0; j < 9; ++j) CHECK(t.cm_grid().second(j) == cm_mach[j]);
-  CHECK(t.cl_grid().alpha(0) == -kPi);
-  CHECK(t.cl_grid().alpha(38) == kPi);
-  CHECK(t.cl_grid().alpha(1) == DegToRad(-172.5));
+  CHECK(t.cl_grid().alpha(0) == -common::kPi);
+  CHECK(t.cl_grid().alpha(38) == common::kPi);
+  CHECK(t.cl_grid().alpha(1) == common::DegToRad(-172.5));
   CHECK(t.cd_grid().alpha(32) == 0.0);
 }
 
 TEST_CASE("C81 NACA 0012: values as printed, including touching and run-on fields", "[aero]") {
   const AerofoilTable& t = Naca0012C81();
   auto at = [&](double alpha_deg, double mach) {
-    return t.CalcCoefficients(DegToRad(alpha_deg), mach, 0.0);
+    return t.CalcCoefficients(common::DegToRad(alpha_deg), mach, 0.0);
   };
   CHECK(at(-11.0, 0.0).cl == -1.161);  // "-1.161-1.161": touching fields
   CHECK(at(-11.0, 0.2).cl == -1.161);
@@ -172,7 +172,7 @@ TEST_CASE("C81 NACA 0012: cl(0) = 0 and the section is symmetric to table precis
   CHECK(exceptions == 2 * (1 + 2 + 1));  // each misprint is seen from both sides
   // Between nodes, away from the misprinted columns (M 0.3, 0.9, 1.0 and M 0.6 for cd).
   std::mt19937 rng(2024);
-  std::uniform_real_distribution<double> alpha_dist(0.0, kPi);
+  std::uniform_real_distribution<double> alpha_dist(0.0, common::kPi);
   for (double mach : {0.0, 0.1, 0.2, 0.45, 0.55, 0.72, 0.78}) {
     for (int k = 0; k < 200; ++k) {
       const double a = alpha_dist(rng);
@@ -200,7 +200,7 @@ TEST_CASE("C81 lookup is bilinear on the nodes and agrees with a brute-force sea
   }
   // Random points (seeded) against an independent bracket search, for all three grids.
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> alpha_dist(-kPi, kPi);
+  std::uniform_real_distribution<double> alpha_dist(-common::kPi, common::kPi);
   std::uniform_real_distribution<double> mach_dist(-0.1, 1.2);  // beyond the ends: held
   for (int k = 0; k < 5000; ++k) {
     const double a = alpha_dist(rng), m = mach_dist(rng);
@@ -215,14 +215,14 @@ TEST_CASE("C81 lookup wraps alpha and holds the end values beyond the Mach range
   const AerofoilTable& t = Naca0012C81();
   for (double a : {-3.0, -0.4, 0.1, 1.2, 3.0}) {
     const SectionCoefficients c = t.CalcCoefficients(a, 0.55, 0.0);
-    for (double shift : {2.0 * kPi, -2.0 * kPi, 6.0 * kPi}) {
+    for (double shift : {2.0 * common::kPi, -2.0 * common::kPi, 6.0 * common::kPi}) {
       const SectionCoefficients w = t.CalcCoefficients(a + shift, 0.55, 0.0);
       CHECK(w.cl == Approx(c.cl).margin(1e-12));
       CHECK(w.cd == Approx(c.cd).margin(1e-12));
       CHECK(w.cm == Approx(c.cm).margin(1e-12));
     }
   }
-  const double a = DegToRad(12.0);
+  const double a = common::DegToRad(12.0);
   CHECK(t.CalcCoefficients(a, 1.4, 0.0).cl == t.CalcCoefficients(a, 1.0, 0.0).cl);
   CHECK(t.CalcCoefficients(a, 0.05, 0.0).cm == t.CalcCoefficients(a, 0.2, 0.0).cm);  // cm from 0.2
   CHECK(t.CalcCoefficients(a, 0.95, 0.0).cm == t.CalcCoefficients(a, 0.9, 0.0).cm);
@@ -258,7 +258,7 @@ TEST_CASE("C81 reader accepts the standard fixed format with continuation lines"
     };
     emit_values("       ", [&](int j) { return g->second(j); }, g->num_second());
     for (int i = 0; i < g->num_alpha(); ++i)
-      emit_values(field(hfm::RadToDeg(g->alpha(i)), "%7.2f"),
+      emit_values(field(common::RadToDeg(g->alpha(i)), "%7.2f"),
                   [&](int j) { return g->value(i, j); }, g->num_second());
   }
   const std::string path = WriteTemp("naca0012_fixed.c81", lines);
@@ -333,7 +333,7 @@ TEST_CASE("C81 reader rejects malformed tables with file, line, found and expect
     std::string message;
     try {
       AerofoilTable::FromC81File(path);
-    } catch (const InputError& e) {
+    } catch (const common::InputError& e) {
       message = e.what();
     }
     INFO("message: " << message);
@@ -354,18 +354,18 @@ TEST_CASE("Sheldahl-Klimas table: slope 0.11/deg, cd(90 deg) = 1.80, symmetric, 
   for (int j = 0; j < 6; ++j) {
     const double re = reynolds[j];
     CHECK(t.cl_grid().second(j) == re);
-    CHECK(t.CalcCoefficients(DegToRad(1.0), 0.0, re).cl == 0.11);
-    CHECK((t.CalcCoefficients(DegToRad(2.0), 0.0, re).cl - t.CalcCoefficients(0.0, 0.0, re).cl) /
+    CHECK(t.CalcCoefficients(common::DegToRad(1.0), 0.0, re).cl == 0.11);
+    CHECK((t.CalcCoefficients(common::DegToRad(2.0), 0.0, re).cl - t.CalcCoefficients(0.0, 0.0, re).cl) /
               2.0 == Approx(0.11).epsilon(1e-12));
-    CHECK(t.CalcCoefficients(DegToRad(90.0), 0.0, re).cd == 1.8);
-    CHECK(t.CalcCoefficients(DegToRad(-90.0), 0.0, re).cd == 1.8);  // 270 deg row
+    CHECK(t.CalcCoefficients(common::DegToRad(90.0), 0.0, re).cd == 1.8);
+    CHECK(t.CalcCoefficients(common::DegToRad(-90.0), 0.0, re).cd == 1.8);  // 270 deg row
     CHECK(t.CalcCoefficients(0.0, 0.0, re).cl == 0.0);
-    CHECK(t.CalcCoefficients(DegToRad(37.0), 0.3, re).cm == 0.0);
+    CHECK(t.CalcCoefficients(common::DegToRad(37.0), 0.3, re).cm == 0.0);
   }
-  CHECK(t.CalcCoefficients(DegToRad(10.0), 0.0, 1.6e5).cl == 0.1325);
-  CHECK(t.CalcCoefficients(DegToRad(-10.0), 0.0, 1.6e5).cl == -0.1325);  // 350 deg row
+  CHECK(t.CalcCoefficients(common::DegToRad(10.0), 0.0, 1.6e5).cl == 0.1325);
+  CHECK(t.CalcCoefficients(common::DegToRad(-10.0), 0.0, 1.6e5).cl == -0.1325);  // 350 deg row
   // Held beyond the Reynolds range; linear between nodes; Mach ignored.
-  const double a = DegToRad(12.0);
+  const double a = common::DegToRad(12.0);
   CHECK(t.CalcCoefficients(a, 0.0, 1e7).cl == t.CalcCoefficients(a, 0.0, 5e6).cl);
   CHECK(t.CalcCoefficients(a, 0.0, 1e4).cd == t.CalcCoefficients(a, 0.0, 1.6e5).cd);
   CHECK(t.CalcCoefficients(a, 0.0, 1.5e6).cl ==
@@ -382,7 +382,7 @@ TEST_CASE("Sheldahl-Klimas table: slope 0.11/deg, cd(90 deg) = 1.80, symmetric, 
     for (int j = 0; j < 6; ++j) {
       if (g.value(n - 1 - i, j) != -g.value(i, j)) {
         ++exceptions;
-        CHECK(std::abs(std::abs(g.alpha(i)) - DegToRad(30.0)) < 1e-12);
+        CHECK(std::abs(std::abs(g.alpha(i)) - common::DegToRad(30.0)) < 1e-12);
         CHECK(j == 4);
       }
       CHECK(t.cd_grid().value(n - 1 - i, j) == t.cd_grid().value(i, j));
@@ -414,7 +414,7 @@ TEST_CASE("Sheldahl-Klimas reader rejects malformed CSV with file, line and colu
     std::string message;
     try {
       AerofoilTable::FromSheldahlKlimasCsv(path);
-    } catch (const InputError& e) {
+    } catch (const common::InputError& e) {
       message = e.what();
     }
     INFO("message: " << message);
@@ -426,7 +426,7 @@ TEST_CASE("Sheldahl-Klimas reader rejects malformed CSV with file, line and colu
 TEST_CASE("In-memory table: lookup stays exact with a capped bin index", "[aero]") {
   // Nodes 1e-6 rad apart near zero ask for far more bins than the cap, so the bracket search
   // takes its correction loops; results must still match the independent reference.
-  std::vector<double> alpha = {-kPi, -1.0, -1e-6, 0.0, 1e-6, 2e-6, 0.5, kPi};
+  std::vector<double> alpha = {-common::kPi, -1.0, -1e-6, 0.0, 1e-6, 2e-6, 0.5, common::kPi};
   std::vector<double> mach = {0.0, 0.5};
   std::vector<double> cl, cd;
   for (size_t i = 0; i < alpha.size(); ++i) {
@@ -438,7 +438,7 @@ TEST_CASE("In-memory table: lookup stays exact with a capped bin index", "[aero]
   const AerofoilTable t("test", hfm::aero::SecondAxis::kMach, CoefficientGrid(alpha, mach, cl),
                         CoefficientGrid(alpha, mach, cd), CoefficientGrid());
   std::mt19937 rng(99);
-  std::uniform_real_distribution<double> wide(-kPi, kPi), narrow(-3e-6, 3e-6), m(0.0, 0.5);
+  std::uniform_real_distribution<double> wide(-common::kPi, common::kPi), narrow(-3e-6, 3e-6), m(0.0, 0.5);
   for (int k = 0; k < 4000; ++k) {
     const double a = (k % 2) ? wide(rng) : narrow(rng);
     const double mm = m(rng);

@@ -5,7 +5,7 @@
 
 #include "hfm/airframe/fuselage.h"
 #include "hfm/airframe/lifting_surface.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::airframe {
 namespace {
@@ -26,22 +26,22 @@ LiftingSurfaceConfig Tailplane() {
 TEST_CASE("lifting surface: thin-aerofoil slope at small alpha, flat plate at 90 deg", "[airframe]") {
   const LiftingSurface s(Tailplane());
   double C_L, C_D;
-  s.CalcCoefficients(DegToRad(2.0), &C_L, &C_D);
-  CHECK(C_L == Approx(3.5 * DegToRad(2.0)).epsilon(2e-3));
-  CHECK(C_D == Approx(0.01 + C_L * C_L / (kPi * 4.0 * 0.8) + 2 * std::pow(std::sin(DegToRad(2.0)), 2)));
-  s.CalcCoefficients(kPi / 2, &C_L, &C_D);
+  s.CalcCoefficients(common::DegToRad(2.0), &C_L, &C_D);
+  CHECK(C_L == Approx(3.5 * common::DegToRad(2.0)).epsilon(2e-3));
+  CHECK(C_D == Approx(0.01 + C_L * C_L / (common::kPi * 4.0 * 0.8) + 2 * std::pow(std::sin(common::DegToRad(2.0)), 2)));
+  s.CalcCoefficients(common::kPi / 2, &C_L, &C_D);
   CHECK(std::abs(C_L) < 1e-12);
   CHECK(C_D == Approx(2.01));
   // Symmetric section: C_L(-alpha) = -C_L(alpha).
   double C_L_neg;
-  s.CalcCoefficients(DegToRad(-7.0), &C_L_neg, &C_D);
-  s.CalcCoefficients(DegToRad(7.0), &C_L, &C_D);
+  s.CalcCoefficients(common::DegToRad(-7.0), &C_L_neg, &C_D);
+  s.CalcCoefficients(common::DegToRad(7.0), &C_L, &C_D);
   CHECK(C_L_neg == Approx(-C_L));
 }
 
 TEST_CASE("lifting surface loads: lift perpendicular to the flow, drag along it", "[airframe]") {
   const LiftingSurface s(Tailplane());
-  const double rho = 1.225, V = 40.0, alpha = DegToRad(4.0);
+  const double rho = 1.225, V = 40.0, alpha = common::DegToRad(4.0);
   // Air coming from ahead and below (the surface sinks through the air): positive alpha.
   const Eigen::Vector3d v_air_rel_B(-V * std::cos(alpha), 0.0, -V * std::sin(alpha));
   const AirframeLoad l = s.CalcLoads(v_air_rel_B, rho);
@@ -70,7 +70,7 @@ TEST_CASE("fuselage: drag opposes the motion, q S_x in axial flow, Munk moment d
   CHECK(axial.F_B.x() == Approx(-0.5 * rho * V * V * 2.8));
   CHECK(axial.M_Bcm_B.norm() < 1e-9);
   // Nose up (flow from below): the Munk moment pitches further nose up.
-  const double a = DegToRad(5.0);
+  const double a = common::DegToRad(5.0);
   const AirframeLoad pitched = f.CalcLoads({-V * std::cos(a), 0, -V * std::sin(a)}, rho);
   CHECK(pitched.M_Bcm_B.y() == Approx(0.5 * rho * V * V * 16.0 * std::sin(2 * a)));
   CHECK(f.CalcLoads({0, 0, 0}, rho).F_B.norm() == 0.0);

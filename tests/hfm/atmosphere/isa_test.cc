@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 using hfm::atmosphere::AtmosphereState;
 using hfm::atmosphere::CalcIsa;
@@ -61,7 +61,7 @@ TEST_CASE("ISA pressure obeys hydrostatics dp/dh = -rho g0 and the gas law", "[a
     INFO("h = " << h);
     const AtmosphereState s = CalcIsa(h);
     const double dpdh = (CalcIsa(h + dh).pressure - CalcIsa(h - dh).pressure) / (2.0 * dh);
-    CHECK(RelClose(dpdh, -s.density * hfm::kStandardGravity, 1e-7));
+    CHECK(RelClose(dpdh, -s.density * common::kStandardGravity, 1e-7));
     CHECK(RelClose(s.pressure,
                    s.density * hfm::atmosphere::kSpecificGasConstantAir * s.temperature, 1e-14));
   }

@@ -8,7 +8,7 @@
 
 #include "hfm/control/ads33.h"
 #include "hfm/control/autopilot.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/linear/linearize.h"
 #include "hfm/sim/integrator.h"
 
@@ -57,9 +57,9 @@ Flight Fly(const Trajectory& traj, double duration) {
   PiAugmentationConfig pi;
   pi.K_P.setZero();  // the LQR already feeds back position; PI adds integral action only
   pi.K_I << -0.002, 0.002, 0.002, -0.01;
-  pi.u_min = trim.controls - Eigen::Vector4d::Constant(hfm::DegToRad(10));
-  pi.u_max = trim.controls + Eigen::Vector4d::Constant(hfm::DegToRad(10));
-  const double az = hfm::DegToRad(1.0);
+  pi.u_min = trim.controls - Eigen::Vector4d::Constant(common::DegToRad(10));
+  pi.u_max = trim.controls + Eigen::Vector4d::Constant(common::DegToRad(10));
+  const auto az = hfm::sim::AzimuthStep::FromDegrees(1.0);
   const double dt = hfm::sim::CalcTimeStep(heli, az);
   const auto& mr = heli.main_rotor().config();
   const BladePassageFilter filter(12, mr.num_blades, mr.rotor_speed, dt);
@@ -107,7 +107,7 @@ TEST_CASE("LQR+PI autopilot flies the lateral reposition B-C with the nonlinear 
   const std::string report = ads33::FormatResults(res);
   WARN("lateral reposition:\n" << report << "max lateral error "
                                << MaxError(f, traj, 1) << " m, max |u - u*| "
-                               << hfm::RadToDeg(f.max_control_change) << " deg");
+                               << common::RadToDeg(f.max_control_change) << " deg");
   INFO(report);
   // Tolerances of this test (not ADS-33E figures, which are not built in): the 18 m
   // reposition tracked within 3 m laterally, 2 m along track and in height, 5 deg heading.
@@ -115,7 +115,7 @@ TEST_CASE("LQR+PI autopilot flies the lateral reposition B-C with the nonlinear 
   CHECK(MaxError(f, traj, 0) < 2.0);
   CHECK(MaxError(f, traj, 2) < 2.0);
   for (const auto& r : res)
-    if (r.quantity == ads33::Quantity::kHeadingError) CHECK(r.measured < hfm::DegToRad(5.0));
+    if (r.quantity == ads33::Quantity::kHeadingError) CHECK(r.measured < common::DegToRad(5.0));
   // Ends over the landing point: within 1 m of C at the end.
   CHECK((f.history.p_E.back() - traj.Evaluate(traj.end_time()).p_E).norm() < 1.0);
 }

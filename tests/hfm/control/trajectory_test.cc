@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "hfm/control/trajectory.h"
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 using Catch::Matchers::Contains;
 using Eigen::Vector3d;
@@ -162,7 +162,7 @@ TEST_CASE("Trajectory file round-trips and bad files are rejected by message", "
       hfm::control::ParseTrajectoryConfig(
           "[trajectory]\nformat = hfm-trajectry\nversion = 1\n", "t.cfg"),
       Contains("format"));
-  CHECK_THROWS_AS(hfm::control::ReadTrajectoryFile("/nonexistent/traj.cfg"), hfm::InputError);
+  CHECK_THROWS_AS(hfm::control::ReadTrajectoryFile("/nonexistent/traj.cfg"), common::InputError);
   // The type itself.
   TrajectoryWaypoint a, b;
   b.time = -1;

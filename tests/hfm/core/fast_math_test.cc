@@ -31,10 +31,10 @@ TEST_CASE("Atan2 agrees with std::atan2 to 1e-15 rad", "[core]") {
   CHECK(worst < 1e-15);
   // Axes and signed zeros follow std::atan2.
   CHECK(Atan2(0.0, 1.0) == 0.0);
-  CHECK(Atan2(1.0, 0.0) == Approx(kPi / 2));
-  CHECK(Atan2(0.0, -1.0) == Approx(kPi));
-  CHECK(Atan2(-0.0, -1.0) == Approx(-kPi));
-  CHECK(Atan2(-1.0, 0.0) == Approx(-kPi / 2));
+  CHECK(Atan2(1.0, 0.0) == Approx(common::kPi / 2));
+  CHECK(Atan2(0.0, -1.0) == Approx(common::kPi));
+  CHECK(Atan2(-0.0, -1.0) == Approx(-common::kPi));
+  CHECK(Atan2(-1.0, 0.0) == Approx(-common::kPi / 2));
 }
 
 }  // namespace hfm

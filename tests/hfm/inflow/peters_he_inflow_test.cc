@@ -7,9 +7,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
-using hfm::kPi;
+using common::kPi;
 using hfm::inflow::ApparentMass;
 using hfm::inflow::PetersHeConfig;
 using hfm::inflow::PetersHeInflow;
@@ -92,7 +92,7 @@ TEST_CASE("Peters-He hover transient from rest is lambda_bar tanh(2 lambda_bar p
   int k = 0;
   for (ApparentMass form : {ApparentMass::kPetersHe, ApparentMass::kPittPeters}) {
     const PetersHeInflow model(PetersHeConfig{form});
-    const double m0 = form == ApparentMass::kPetersHe ? 128.0 / (75.0 * kPi) : 8.0 / (3.0 * kPi);
+    const double m0 = form == ApparentMass::kPetersHe ? 128.0 / (75.0 * common::kPi) : 8.0 / (3.0 * common::kPi);
     CHECK(model.apparent_mass_0() == Approx(m0).epsilon(1e-15));
     for (double psi : {1.0, 2.0, 5.0, 10.0}) {
       INFO("psi = " << psi);
@@ -155,12 +155,12 @@ TEST_CASE("Peters-He forward flight steady lambda_0 is Glauert's and lambda_1c/l
       CHECK(steady[1] == 0.0);
       // Wake skew; at mu = 0.3 with lambda_free = -0.02 the total inflow is slightly negative
       // (autorotation-like) and chi is clamped to the default max_wake_skew = pi/2.
-      const double chi = std::min(std::atan2(mu, lambda_f + glauert), kPi / 2.0);
-      CHECK(steady[2] / steady[0] == Approx(15.0 * kPi / 32.0 * std::tan(chi / 2.0)).epsilon(1e-12));
+      const double chi = std::min(std::atan2(mu, lambda_f + glauert), common::kPi / 2.0);
+      CHECK(steady[2] / steady[0] == Approx(15.0 * common::kPi / 32.0 * std::tan(chi / 2.0)).epsilon(1e-12));
       CHECK(steady[2] > 0.0);
       // More inflow at the downwind (rear) tip than at the upwind (front) tip.
       CHECK(PetersHeInflow::CalcInducedInflowRatio(steady, 1.0, 0.0) >
-            PetersHeInflow::CalcInducedInflowRatio(steady, 1.0, kPi));
+            PetersHeInflow::CalcInducedInflowRatio(steady, 1.0, common::kPi));
       // Second path: time integration from hover inflow.
       const Eigen::Vector3d x0(std::sqrt(in.C_T / 2.0), 0.0, 0.0);
       const Eigen::Vector3d x = Integrate(model, in, x0, 400.0, 0.02);
@@ -176,7 +176,7 @@ TEST_CASE("Peters-He wake-skew coupling: a rear-loaded disk has less mean inflow
   const Eigen::Vector3d steady = model.CalcSteadyState(in);
   const auto f = model.CalcMassFlow(in, steady[0]);
   const double X = std::tan(f.chi / 2.0);
-  const double a = 15.0 * kPi / 64.0 * X;
+  const double a = 15.0 * common::kPi / 64.0 * X;
   CHECK(steady[0] == Approx(in.C_T / (2.0 * f.V_T) - a * in.C_1c / f.V).epsilon(1e-12));
   CHECK(steady[1] == Approx(2.0 * (1.0 + X * X) * in.C_1s / f.V).epsilon(1e-12));
   CHECK(steady[2] ==
@@ -215,15 +215,15 @@ TEST_CASE("Peters-He apparent mass changes transients but not the steady state",
 
 TEST_CASE("Peters-He influence matrix matches the Peters-HaQuang chi form", "[inflow]") {
   std::mt19937 rng(12345);
-  std::uniform_real_distribution<double> dist(0.0, kPi / 2.0);
+  std::uniform_real_distribution<double> dist(0.0, common::kPi / 2.0);
   for (int k = 0; k < 20; ++k) {
     const double chi = dist(rng);
     const Eigen::Matrix3d L = PetersHeInflow::CalcInfluenceMatrix(chi);
-    const double s = std::sin(kPi / 2.0 - chi);  // sine of the disk angle of attack
+    const double s = std::sin(common::kPi / 2.0 - chi);  // sine of the disk angle of attack
     CHECK(L(0, 0) == 0.5);
     CHECK(L(1, 1) == Approx(4.0 / (1.0 + std::cos(chi))).epsilon(1e-13));
     CHECK(L(2, 2) == Approx(4.0 * std::cos(chi) / (1.0 + std::cos(chi))).margin(1e-13));
-    CHECK(L(2, 0) == Approx(15.0 * kPi / 64.0 * std::sqrt((1.0 - s) / (1.0 + s))).epsilon(1e-12));
+    CHECK(L(2, 0) == Approx(15.0 * common::kPi / 64.0 * std::sqrt((1.0 - s) / (1.0 + s))).epsilon(1e-12));
     CHECK(L(0, 2) == -L(2, 0));
     CHECK(L(0, 1) == 0.0);
     CHECK(L(1, 2) == 0.0);
@@ -249,7 +249,7 @@ TEST_CASE("Peters-He clamps the wake skew in descent to max_wake_skew", "[inflow
   // Negative total inflow (windmill-like state): atan2 gives chi > pi/2.
   const PetersHeInput in{0.05, -0.2, 0.004, 0.0, 0.0};
   const auto f = model.CalcMassFlow(in, 0.01);
-  CHECK(f.chi == kPi / 2.0);
+  CHECK(f.chi == common::kPi / 2.0);
   CHECK(f.V >= PetersHeInflow::kMinMassFlow);
   const Eigen::Vector3d d = model.CalcStateDerivatives(in, Eigen::Vector3d(0.01, 0.0, 0.0));
   CHECK(std::isfinite(d.norm()));
@@ -275,6 +275,6 @@ TEST_CASE("Peters-He induced inflow distribution is lambda_0 + r (l_1s sin + l_1
   const Eigen::Vector3d x(0.05, 0.01, 0.02);
   CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 0.0, 1.0) == 0.05);
   CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 1.0, 0.0) == Approx(0.07).epsilon(1e-15));
-  CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 0.5, kPi / 2.0) == Approx(0.055).epsilon(1e-15));
-  CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 1.0, kPi) == Approx(0.03).epsilon(1e-14));
+  CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 0.5, common::kPi / 2.0) == Approx(0.055).epsilon(1e-15));
+  CHECK(PetersHeInflow::CalcInducedInflowRatio(x, 1.0, common::kPi) == Approx(0.03).epsilon(1e-14));
 }

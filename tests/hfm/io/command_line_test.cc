@@ -4,12 +4,12 @@
 
 #include "support/error_of.h"
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
-using hfm::InputError;
+using common::InputError;
 using hfm::io::CommandSet;
 using hfm::io::ParsedArgs;
-using hfm::io::Range;
+using common::Range;
 using Catch::Matchers::Contains;
 
 namespace {

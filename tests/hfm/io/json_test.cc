@@ -12,7 +12,7 @@
 #include <limits>
 #include <random>
 
-using hfm::InputError;
+using common::InputError;
 using hfm::io::JsonValue;
 using hfm::io::ParseJson;
 using hfm::io::WriteJson;

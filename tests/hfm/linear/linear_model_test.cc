@@ -138,7 +138,7 @@ TEST_CASE("LinearModel rejects inconsistent sizes with expected vs got", "[linea
 // ---------------------------------------------------------------------------------------
 // JSON files.
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
 namespace {
 
@@ -223,14 +223,14 @@ TEST_CASE("Linear-model JSON: bad files are rejected by message", "[linear_model
     CHECK_THROWS_WITH(ParseLinearModelJson(t, "m.json"),
                       Contains("\"A\" row 1 has 1 columns, expected 2 (one per state)"));
     t = text.substr(0, a0) + "\"A\": [[0, NaN], [0, 0]],\n  " + text.substr(b0);
-    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), hfm::InputError);
+    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), common::InputError);
     t = text.substr(0, a0) + "\"A\": [[0, 1e999], [0, 0]],\n  " + text.substr(b0);
-    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), hfm::InputError);
+    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), common::InputError);
   }
   CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"controls\": [-0.02]", "\"controls\": [-0.02, 1]"),
                                          "m.json"),
                     Contains("\"controls\" has 2 entries, expected 1 (one per control)"));
   CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"name\": \"q\"", "\"name\": \"u\""), "m.json"),
                     Contains("name \"u\" appears twice"));
-  CHECK_THROWS_AS(hfm::linear::ReadLinearModelFile("/nonexistent/model.json"), hfm::InputError);
+  CHECK_THROWS_AS(hfm::linear::ReadLinearModelFile("/nonexistent/model.json"), common::InputError);
 }

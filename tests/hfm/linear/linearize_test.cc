@@ -80,11 +80,11 @@ TEST_CASE("Linear model predicts the nonlinear response to a small collective st
   const auto& trim = Trimmed(10.0);
   REQUIRE(trim.converged);
   const auto& m = Linearised(10.0);
-  const double du = hfm::DegToRad(0.5);  // collective step
-  const double az = hfm::DegToRad(1.0);
+  const double du = common::DegToRad(0.5);  // collective step
+  const auto az = hfm::sim::AzimuthStep::FromDegrees(1.0);
   const double dt = hfm::sim::CalcTimeStep(heli, az);
   const int steps = static_cast<int>(std::lround(1.0 / dt));
-  const int per_rev = static_cast<int>(std::lround(2 * M_PI / az));
+  const int per_rev = az.steps_per_revolution();
   // Nonlinear: stepped and unstepped (the 'drift' of seed Section 5.3 is subtracted).
   auto fly = [&](double step) {
     Eigen::VectorXd x = trim.state, u = trim.controls;

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::rotor {
 namespace {
@@ -17,7 +17,7 @@ constexpr double kRho = 1.225;
 
 // cl = a alpha for |alpha| <= 0.5 rad, cd = 0: the linear aerodynamics of the closed forms.
 std::shared_ptr<const aero::AerofoilTable> LinearLiftTable(double cd0 = 0.0) {
-  const std::vector<double> alpha = {-kPi, -0.5, 0.5, kPi};
+  const std::vector<double> alpha = {-common::kPi, -0.5, 0.5, common::kPi};
   const std::vector<double> mach = {0.0, 1.0};
   std::vector<double> cl, cd;
   for (double a : alpha) {
@@ -39,7 +39,7 @@ RotorConfig TestRotor(double lock_number) {
   c.radius = 6.0;
   c.root_cutout = 0.0;
   c.chord = 0.35;
-  c.twist = DegToRad(-8.0);
+  c.twist = common::DegToRad(-8.0);
   c.hinge_offset = 0.0;
   c.rotor_speed = 30.0;
   c.tip_loss_factor = 1.0;
@@ -68,7 +68,7 @@ double ThrustCoefficient(const BladeElementRotor& r, double thrust) {
 Eigen::Vector3d PeriodicFlapping(const BladeElementRotor& r, const RotorInput& in,
                                  Eigen::VectorXd x) {
   const int steps_per_rev = 720;
-  const double dt = 2 * kPi / steps_per_rev / r.config().rotor_speed;
+  const double dt = 2 * common::kPi / steps_per_rev / r.config().rotor_speed;
   Eigen::VectorXd k1(x.size()), k2(x.size()), k3(x.size()), k4(x.size());
   const auto f = [&](const Eigen::VectorXd& xs, Eigen::VectorXd* d) {
     r.CalcStateDerivativesFixedHub(in, xs.data(), d->data());
@@ -94,7 +94,7 @@ Eigen::Vector3d PeriodicFlapping(const BladeElementRotor& r, const RotorInput& i
 
 TEST_CASE("hover element sum reproduces the blade-element-momentum closed form", "[rotor]") {
   const BladeElementRotor rotor(TestRotor(8.0), LinearLiftTable());
-  const double lambda = 0.02, theta_0 = DegToRad(12.0), theta_tw = rotor.config().twist;
+  const double lambda = 0.02, theta_0 = common::DegToRad(12.0), theta_tw = rotor.config().twist;
   Eigen::VectorXd x = rotor.MakeInitialState(lambda);  // uniform inflow, unflapped blades
   RotorResult out;
   rotor.CalcLoads(Air(Eigen::Vector3d::Zero(), {theta_0, 0, 0}), x.data(), &out);
@@ -112,9 +112,9 @@ TEST_CASE("hover element sum reproduces the blade-element-momentum closed form",
 TEST_CASE("hover: Peters-He inflow settles at lambda_0 = sqrt(C_T / 2) with the element loads",
           "[rotor][inflow]") {
   const BladeElementRotor rotor(TestRotor(8.0), LinearLiftTable(0.01));
-  const RotorInput in = Air(Eigen::Vector3d::Zero(), {DegToRad(10.0), 0, 0});
+  const RotorInput in = Air(Eigen::Vector3d::Zero(), {common::DegToRad(10.0), 0, 0});
   Eigen::VectorXd x = rotor.MakeInitialState(0.05);
-  const double dt = DegToRad(2.0) / rotor.config().rotor_speed;
+  const double dt = common::DegToRad(2.0) / rotor.config().rotor_speed;
   Eigen::VectorXd d(x.size());
   RotorResult out;
   for (int n = 0; n < 180 * 40; ++n) {  // 40 revolutions, explicit Euler is enough here
@@ -130,10 +130,10 @@ TEST_CASE("flapping in forward flight matches the classical closed form (central
           "[rotor]") {
   const double gamma = 8.0;
   RotorConfig cfg = TestRotor(gamma);
-  cfg.twist = DegToRad(-6.0);
+  cfg.twist = common::DegToRad(-6.0);
   const BladeElementRotor rotor(cfg, LinearLiftTable());
-  const double mu = 0.1, lambda = 0.03, theta_0 = DegToRad(10.0), theta_tw = cfg.twist;
-  const double theta_1s = DegToRad(0.5), theta_1c = DegToRad(0.5);
+  const double mu = 0.1, lambda = 0.03, theta_0 = common::DegToRad(10.0), theta_tw = cfg.twist;
+  const double theta_1s = common::DegToRad(0.5), theta_1c = common::DegToRad(0.5);
   // Forward flight along x_B; H has x_H aft, so the in-plane wind blows along +x_H.
   const RotorInput in =
       Air(Eigen::Vector3d(mu * rotor.tip_speed(), 0, 0), {theta_0, theta_1c, theta_1s});
@@ -149,18 +149,18 @@ TEST_CASE("flapping in forward flight matches the classical closed form (central
       -(8.0 / 3 * mu * theta_0 + 2 * mu * theta_tw - 2 * mu * lambda + theta_1s * (1 + 1.5 * mu2)) /
       (1 - 0.5 * mu2);
   const double beta_1s = theta_1c - 4.0 / 3 * mu * beta_0 / (1 + 0.5 * mu2);
-  INFO("beta_0 " << RadToDeg(b[0]) << " vs " << RadToDeg(beta_0) << " deg; beta_1c "
-                 << RadToDeg(b[1]) << " vs " << RadToDeg(beta_1c) << "; beta_1s "
-                 << RadToDeg(b[2]) << " vs " << RadToDeg(beta_1s));
+  INFO("beta_0 " << common::RadToDeg(b[0]) << " vs " << common::RadToDeg(beta_0) << " deg; beta_1c "
+                 << common::RadToDeg(b[1]) << " vs " << common::RadToDeg(beta_1c) << "; beta_1s "
+                 << common::RadToDeg(b[2]) << " vs " << common::RadToDeg(beta_1s));
   // Tolerances: the closed form drops the second and higher harmonics (O(mu^2)) and uses
   // small angles; 20 elements.
   CHECK(b[0] == Approx(beta_0).epsilon(0.01));
   CHECK(b[1] == Approx(beta_1c).epsilon(0.03));
-  CHECK(std::abs(b[2] - beta_1s) < DegToRad(0.03));
+  CHECK(std::abs(b[2] - beta_1s) < common::DegToRad(0.03));
   // Sign conventions pinned: in forward flight the disk flaps back (beta_1c < 0: blade low
   // over the tail at psi = 0) and tilts towards the advancing side less than theta_1c.
   CHECK(b[1] < 0.0);
-  CHECK(b[0] > DegToRad(2.0));
+  CHECK(b[0] > common::DegToRad(2.0));
 }
 
 TEST_CASE("only multiples of N per rev reach the hub in steady forward flight", "[rotor]") {
@@ -169,10 +169,10 @@ TEST_CASE("only multiples of N per rev reach the hub in steady forward flight", 
   cfg.hinge_offset = 0.3;
   cfg.root_cutout = 0.1;
   const BladeElementRotor rotor(cfg, LinearLiftTable(0.01));
-  const RotorInput in = Air(Eigen::Vector3d(0.2 * rotor.tip_speed(), 0, 0), {DegToRad(9.0), 0, 0});
+  const RotorInput in = Air(Eigen::Vector3d(0.2 * rotor.tip_speed(), 0, 0), {common::DegToRad(9.0), 0, 0});
   Eigen::VectorXd x = rotor.MakeInitialState(0.03);
   const int steps_per_rev = 360;
-  const double dt = 2 * kPi / steps_per_rev / cfg.rotor_speed;
+  const double dt = 2 * common::kPi / steps_per_rev / cfg.rotor_speed;
   Eigen::VectorXd k1(x.size()), k2(x.size()), k3(x.size()), k4(x.size());
   const auto f = [&](const Eigen::VectorXd& xs, Eigen::VectorXd* d) {
     rotor.CalcStateDerivativesFixedHub(in, xs.data(), d->data());

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hfm/dynamics/rigid_body.h"
 #include "hfm/sim/residual_cancellation.h"
 #include "hfm/sim/simulation.h"
@@ -31,7 +31,7 @@ const trim::TrimResult& Trim10() {
 Eigen::VectorXd FlyPullup(IntegrationMethod method, double azimuth_step_deg, double duration) {
   SimulationConfig cfg;
   cfg.method = method;
-  cfg.azimuth_step = DegToRad(azimuth_step_deg);
+  cfg.azimuth_step = hfm::sim::AzimuthStep::FromDegrees(azimuth_step_deg);
   cfg.duration = duration;
   const CollectivePullup pullup;
   const Eigen::VectorXd u_trim = Trim10().controls;
@@ -49,7 +49,7 @@ Eigen::VectorXd FlyPullup(IntegrationMethod method, double azimuth_step_deg, dou
 TEST_CASE("the three integrators converge to the same pull-up trajectory", "[sim]") {
   REQUIRE(Trim10().converged);
   // Whole revolutions, so that every step size ends at the same instant.
-  const double T = 8 * 2 * kPi / SeaKing().main_rotor().config().rotor_speed;
+  const double T = 8 * 2 * common::kPi / SeaKing().main_rotor().config().rotor_speed;
   const Eigen::VectorXd rk4_fine = FlyPullup(IntegrationMethod::kRk4, 0.5, T);
   const Eigen::VectorXd rk4 = FlyPullup(IntegrationMethod::kRk4, 1.0, T);
   const Eigen::VectorXd heun = FlyPullup(IntegrationMethod::kHeun2, 1.0, T);
@@ -76,7 +76,7 @@ TEST_CASE("holding the body and cancelling the residual starts a mis-trimmed air
   REQUIRE(Trim10().converged);
   vehicle::ModelLoadsSource model(SeaKing(), {});
   Eigen::VectorXd u = Trim10().controls;
-  u[vehicle::kTheta0] += DegToRad(0.5);  // as if the loads came from another (CFD) model
+  u[vehicle::kTheta0] += common::DegToRad(0.5);  // as if the loads came from another (CFD) model
   SimulationConfig cfg;
   const HeldStart held = HoldAndMeasureResidual(SeaKing(), {}, Trim10().state, u, cfg, 3, model);
   CHECK(held.num_steps == 3 * 360);

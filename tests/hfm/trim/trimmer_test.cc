@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <map>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::trim {
 namespace {
@@ -81,8 +81,8 @@ TEST_CASE("hybrid trim with the model as the loads source reproduces the full tr
   vehicle::ModelLoadsSource source(SeaKing(), {});
   // Start the hybrid trim from perturbed controls: it must come back to the same point.
   TrimResult start = full;
-  start.variables[0] += DegToRad(0.5);
-  start.variables[5] -= DegToRad(0.5);
+  start.variables[0] += common::DegToRad(0.5);
+  start.variables[5] -= common::DegToRad(0.5);
   const TrimResult hybrid = CalcHybridTrim(SeaKing(), {}, start, source);
   INFO(hybrid.message);
   REQUIRE(hybrid.converged);
@@ -90,12 +90,12 @@ TEST_CASE("hybrid trim with the model as the loads source reproduces the full tr
   // the per-stage loads by O(dt), so allow 0.02 deg).
   CHECK(hybrid.variables[3] == full.variables[3]);
   CHECK(hybrid.variables[4] == full.variables[4]);
-  for (int i : {0, 1, 2, 5}) CHECK(std::abs(hybrid.variables[i] - full.variables[i]) < DegToRad(0.02));
+  for (int i : {0, 1, 2, 5}) CHECK(std::abs(hybrid.variables[i] - full.variables[i]) < common::DegToRad(0.02));
 }
 
 TEST_CASE("main-rotor power against speed has its bucket between 20 and 45 m/s", "[trim]") {
   TrimConfig cfg;
-  cfg.azimuth_step = DegToRad(2.0);  // the curve's shape, not its last watt, is tested
+  cfg.azimuth_step = hfm::sim::AzimuthStep::FromDegrees(2.0);  // the curve's shape, not its last watt, is tested
   std::vector<std::pair<double, double>> power;
   TrimResult previous;
   bool have = false;

@@ -10,8 +10,8 @@
 #include <regex>
 #include <sstream>
 
-#include "hfm/core/error.h"
-#include "hfm/core/units.h"
+#include "common/error.h"
+#include "common/units.h"
 
 namespace hfm::vehicle {
 namespace {
@@ -57,7 +57,7 @@ TEST_CASE("the Sea King file holds the values of seed Table 3 exactly", "[vehicl
   CHECK(a.main_rotor.radius == 9.4488);
   CHECK(a.main_rotor.chord == 0.4633);
   CHECK(a.main_rotor.hinge_offset == 0.32);
-  CHECK(a.main_rotor.twist == DegToRad(-8.0));
+  CHECK(a.main_rotor.twist == common::DegToRad(-8.0));
   CHECK(a.main_rotor.blade_mass == 82.1);
   CHECK(a.main_rotor.rotor_speed == 21.89);
   CHECK(a.main_rotor.num_blades == 5);

@@ -4,7 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "hfm/core/frames.h"
-#include "hfm/core/units.h"
+#include "common/units.h"
 
 namespace hfm::vehicle {
 namespace {
@@ -13,13 +13,13 @@ const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/
 
 Eigen::VectorXd SomeState(const Helicopter& h) {
   Environment env;
-  Eigen::VectorXd x = h.MakeInitialState({20.0, 1.0, 0.5}, DegToRad(-2), DegToRad(3), 0.4, env);
+  Eigen::VectorXd x = h.MakeInitialState({20.0, 1.0, 0.5}, common::DegToRad(-2), common::DegToRad(3), 0.4, env);
   x[dynamics::kP] = 0.05;
   x[dynamics::kQ] = -0.03;
   x[dynamics::kR] = 0.02;
   const int m = h.main_rotor_offset();
   for (int b = 0; b < 5; ++b) {
-    x[m + h.main_rotor().beta_index(b)] = DegToRad(3.0 + b * 0.3);
+    x[m + h.main_rotor().beta_index(b)] = common::DegToRad(3.0 + b * 0.3);
     x[m + h.main_rotor().betaDt_index(b)] = 0.1 * (b - 2);
   }
   x[m] = 0.7;
@@ -28,7 +28,7 @@ Eigen::VectorXd SomeState(const Helicopter& h) {
 
 Eigen::VectorXd SomeControls() {
   Eigen::VectorXd u(kNumControls);
-  u << DegToRad(12), DegToRad(1), DegToRad(-2), DegToRad(9);
+  u << common::DegToRad(12), common::DegToRad(1), common::DegToRad(-2), common::DegToRad(9);
   return u;
 }
 

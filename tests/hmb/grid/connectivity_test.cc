@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <set>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/generators.h"
 #include "hmb/grid/metrics.h"
 #include "hmb/grid/multiblock_grid.h"

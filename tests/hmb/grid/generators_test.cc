@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "hfm/core/units.h"
+#include "common/units.h"
 #include "hmb/grid/generators.h"
 #include "hmb/grid/metrics.h"
 
@@ -68,7 +68,7 @@ TEST_CASE("Generators produce valid grids with the documented volumes", "[hmb][g
   CHECK_NOTHROW(ValidateGrid(og));
   // Polygon annulus area: (n/2) sin(2 pi / n) (R^2 - r^2) times span.
   const double n = 64;
-  const double exact = 0.5 * n * std::sin(2 * hfm::kPi / n) * (10.0 * 10.0 - 0.25) * 0.1;
+  const double exact = 0.5 * n * std::sin(2 * common::kPi / n) * (10.0 * 10.0 - 0.25) * 0.1;
   CHECK(TotalVolume(og) == Approx(exact).epsilon(1e-12));
 }
 

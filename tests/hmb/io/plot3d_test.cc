@@ -5,7 +5,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/generators.h"
 #include "hmb/io/plot3d.h"
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/generators.h"
 #include "hmb/io/restart.h"
 #include "hmb/parallel/partition.h"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/grid/generators.h"
 #include "hmb/io/vtk_writer.h"
 #include "hmb/parallel/partition.h"

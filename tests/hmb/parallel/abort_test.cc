@@ -3,7 +3,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 #include "hmb/parallel/abort.h"
 
 TEST_CASE("ThrowIfAnyRankFailed throws on every rank with the failing rank's message",

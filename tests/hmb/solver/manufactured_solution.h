@@ -16,11 +16,12 @@
 #include <cmath>
 #include <vector>
 
+#include "common/units.h"
 #include "hmb/numerics/gas.h"
 
 namespace hmb::test::mms {
 
-inline constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 
 // ---------------------------------------------------------------------------------------------
 // Forward-mode dual number with N partial derivatives; T = double or a Jet itself (nesting
@@ -159,7 +160,7 @@ struct Field {
     using std::sin;
     T f(mean);
     for (const Wave& w : waves)
-      f = f + w.amp * sin(2.0 * kPi * (w.kx * x + w.ky * y + w.kz * z) - w.omega * t + w.phase);
+      f = f + w.amp * sin(2.0 * common::kPi * (w.kx * x + w.ky * y + w.kz * z) - w.omega * t + w.phase);
     return f;
   }
 };

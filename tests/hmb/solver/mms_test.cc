@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/units.h"
 #include "hmb/grid/generators.h"
 #include "hmb/parallel/block_distribution.h"
 #include "hmb/solver/flow_solver.h"
@@ -201,7 +202,7 @@ TEST_CASE("MMS source generator: zero for exact solutions, equal to hand derivat
     // rho = 1 + 0.2 sin(2 pi (x + y - (u + v) t)), u = (1, 0.5, 0), p uniform.
     ManufacturedSolution ms;
     ms.viscous = false;
-    ms.rho = Field{1.0, {{0.2, 1, 1, 0, 2 * kPi * 1.5, 0.0}}};
+    ms.rho = Field{1.0, {{0.2, 1, 1, 0, 2 * common::kPi * 1.5, 0.0}}};
     ms.u = Field{1.0, {}};
     ms.v = Field{0.5, {}};
     ms.w = Field{0.0, {}};
@@ -228,10 +229,10 @@ TEST_CASE("MMS source generator: zero for exact solutions, equal to hand derivat
     ms.v = Field{0.0, {}};
     ms.w = Field{0.0, {}};
     ms.p = Field{1.0 / 1.4, {}};
-    const double y = 0.137, mu = 0.05, k2 = 4 * kPi * kPi;
+    const double y = 0.137, mu = 0.05, k2 = 4 * common::kPi * common::kPi;
     const numerics::Vec5 s = ms.CalcSource(0.0, Vec3(0.4, y, 0.2));
-    const numerics::Vec5 hand(0.0, mu * k2 * U * std::sin(2 * kPi * y), 0.0, 0.0,
-                              -mu * k2 * U * U * std::cos(4 * kPi * y));
+    const numerics::Vec5 hand(0.0, mu * k2 * U * std::sin(2 * common::kPi * y), 0.0, 0.0,
+                              -mu * k2 * U * U * std::cos(4 * common::kPi * y));
     INFO("AD " << s.transpose() << ", hand " << hand.transpose());
     CHECK((s - hand).norm() < 1e-12);
   }
@@ -250,8 +251,8 @@ TEST_CASE("MMS source generator: zero for exact solutions, equal to hand derivat
     const double x = 0.61;
     const double k = ms.gas.Conductivity(ms.gas.mu_ref);
     const numerics::Vec5 s = ms.CalcSource(0.0, Vec3(x, 0.3, 0.9));
-    const numerics::Vec5 hand(0.0, 2 * kPi * a * std::cos(2 * kPi * x), 0.0, 0.0,
-                              k * a * 4 * kPi * kPi * std::sin(2 * kPi * x) / ms.gas.gas_constant);
+    const numerics::Vec5 hand(0.0, 2 * common::kPi * a * std::cos(2 * common::kPi * x), 0.0, 0.0,
+                              k * a * 4 * common::kPi * common::kPi * std::sin(2 * common::kPi * x) / ms.gas.gas_constant);
     INFO("AD " << s.transpose() << ", hand " << hand.transpose());
     CHECK((s - hand).norm() < 1e-12);
   }
@@ -412,7 +413,7 @@ Errors RunMovingGrid(const ManufacturedSolution& ms, const grid::MultiBlockGrid&
 
 TEST_CASE("MMS unsteady Navier-Stokes on a moving, deforming 2D grid (BDF2): order >= 1.9",
           "[hmb][solver][mms][order][ale]") {
-  const ManufacturedSolution ms = MakeSolution(false, 2 * kPi, false);
+  const ManufacturedSolution ms = MakeSolution(false, 2 * common::kPi, false);
   const std::vector<int> ns{8, 16, 32};
   std::vector<Errors> err;
   for (int n : ns) err.push_back(RunMovingGrid(ms, PeriodicSquare(n), n, false, numerics::FluxScheme::kOsher));
@@ -423,7 +424,7 @@ TEST_CASE("MMS unsteady Navier-Stokes on a moving, deforming 2D grid (BDF2): ord
 
 TEST_CASE("MMS unsteady Navier-Stokes on a moving, deforming 3D grid (BDF2, Roe, Sutherland)",
           "[hmb][solver][mms][order][ale]") {
-  const ManufacturedSolution ms = MakeSolution(true, 2 * kPi, true);
+  const ManufacturedSolution ms = MakeSolution(true, 2 * common::kPi, true);
   const std::vector<int> ns{8, 16};
   std::vector<Errors> err;
   for (int n : ns) {

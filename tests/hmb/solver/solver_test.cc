@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "common/units.h"
 #include "hmb/grid/generators.h"
 #include "hmb/numerics/exact_riemann.h"
 #include "hmb/parallel/block_distribution.h"
@@ -19,7 +20,7 @@ using grid::BcType;
 using grid::Face;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using common::kPi;
 
 grid::MultiBlockGrid SodGrid(int n) {
   grid::BoxConfig c;
@@ -37,7 +38,7 @@ grid::MultiBlockGrid SodGrid(int n) {
 // velocity (1, 0.5, 0) and pressure.
 const Vec3 kWaveVelocity(1.0, 0.5, 0.0);
 Primitive EntropyWave(const Vec3& x, double t) {
-  const double ph = 2 * kPi * (x[0] + x[1] - (kWaveVelocity[0] + kWaveVelocity[1]) * t);
+  const double ph = 2 * common::kPi * (x[0] + x[1] - (kWaveVelocity[0] + kWaveVelocity[1]) * t);
   return {1.0 + 0.2 * std::sin(ph), kWaveVelocity, 1.0 / 1.4};
 }
 
@@ -202,7 +203,7 @@ TEST_CASE("Observed order on a curvilinear 4-block grid with rotated block index
       const auto g = grid::MakeBox(c);
       FlowSolver s(g, parallel::BlockDistribution::AllOnRankZero(1), MPI_COMM_SELF, EulerConfig());
       auto wave = [](const Vec3& x, double t) {
-        const double ph = 2 * kPi * (x[0] + x[1] + x[2] - (kWaveVelocity[0] + kWaveVelocity[1]) * t);
+        const double ph = 2 * common::kPi * (x[0] + x[1] + x[2] - (kWaveVelocity[0] + kWaveVelocity[1]) * t);
         return Primitive{1.0 + 0.2 * std::sin(ph), kWaveVelocity, 1.0 / 1.4};
       };
       s.Initialise([&](int, const Vec3& x) { return wave(x, 0.0); });

@@ -1,4 +1,4 @@
-#include "hfm/io/csv_writer.h"
+#include "common/csv_writer.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,11 +11,11 @@
 #include <optional>
 #include <stdexcept>
 
-#include "hfm/core/error.h"
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/error.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
-namespace hfm::io {
+namespace common {
 
 namespace {
 
@@ -221,4 +221,4 @@ Eigen::VectorXd CsvTable::ColumnVector(const std::string& name) const {
   return Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
 }
 
-}  // namespace hfm::io
+}  // namespace common

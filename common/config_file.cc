@@ -1,14 +1,14 @@
-#include "hfm/io/config_file.h"
+#include "common/config_file.h"
 
 #include <algorithm>
 #include <cctype>
 #include <functional>
 #include <filesystem>
 
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
-namespace hfm::io {
+namespace common {
 
 namespace {
 
@@ -403,7 +403,7 @@ double ConfigSection::ToDouble(const Entry& entry, const ConfigValue& value, con
                                const std::string& expected) const {
   if (value.kind != ConfigValue::Kind::kNumber) throw ValueError(entry, expected);
   const auto x = ParseFiniteDouble(value.text);
-  HFM_ASSERT(x.has_value());  // checked by the parser
+  COMMON_ASSERT(x.has_value());  // checked by the parser
   if (!range.Contains(*x)) throw ValueError(entry, expected);
   return *x;
 }
@@ -688,4 +688,4 @@ void ConfigDocument::CheckAllConsumed() const {
   throw InputError(message);
 }
 
-}  // namespace hfm::io
+}  // namespace common

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace hfm {
+namespace common {
 
 /// True if every entry of M is finite.
 template <typename Derived>
@@ -17,4 +17,4 @@ bool AllFinite(const Eigen::DenseBase<Derived>& M) {
   return true;
 }
 
-}  // namespace hfm
+}  // namespace common

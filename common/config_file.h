@@ -23,7 +23,7 @@
 //   ...
 //   doc.CheckAllConsumed();
 //
-// Errors are hfm::InputError; every message starts with "file:line: " and names the section,
+// Errors are InputError; every message starts with "file:line: " and names the section,
 // the key, the value and what was expected, e.g.
 //   sea_king.cfg:12: [rotor.main] radius_m = -3: expected a number in (0, 50]
 // The getters are const: the record of what has been read is bookkeeping, not content.
@@ -38,10 +38,10 @@
 
 #include <Eigen/Core>
 
-#include "hfm/core/error.h"
-#include "hfm/io/range.h"
+#include "common/error.h"
+#include "common/range.h"
 
-namespace hfm::io {
+namespace common {
 
 /// One parsed value: a scalar (number or bare word), a quoted string, or a list of values.
 struct ConfigValue {
@@ -167,4 +167,4 @@ class ConfigDocument {
   mutable std::vector<std::string> queried_sections_;
 };
 
-}  // namespace hfm::io
+}  // namespace common

@@ -38,9 +38,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "hfm/core/error.h"
+#include "common/error.h"
 
-namespace hfm {
+namespace common {
 
 /// Which column of seed Table 2 the reference values follow.
 enum class HmbNondimFrame {
@@ -89,7 +89,7 @@ struct HmbReference {
   template <class T> T SiMoment(const T& m_nd) const { return m_nd * moment(); }
   template <class T> T SiPressure(const T& p_nd) const { return p_nd * pressure(); }
 
-  /// Throws hfm::InputError naming the offending value unless every value is finite and > 0.
+  /// Throws InputError naming the offending value unless every value is finite and > 0.
   void Validate() const {
     auto check = [](const char* name, double v, const char* unit) {
       if (!std::isfinite(v) || v <= 0.0)
@@ -198,7 +198,7 @@ struct HmbGridFrame {
     return R_EB.transpose() * (PointGToE(p_G) - p_EB_E);
   }
 
-  /// Throws hfm::InputError unless R_EG is a proper rotation (to 1e-12) and p_EGo_E finite.
+  /// Throws InputError unless R_EG is a proper rotation (to 1e-12) and p_EGo_E finite.
   void Validate() const {
     const double orth = (R_EG * R_EG.transpose() - Eigen::Matrix3d::Identity()).norm();
     if (!R_EG.allFinite() || !(orth < 1e-12) || !(std::abs(R_EG.determinant() - 1.0) < 1e-12))
@@ -225,4 +225,4 @@ inline Eigen::Vector3d ShiftMoment(const Eigen::Vector3d& M_p, const Eigen::Vect
   return M_p + (p - q).cross(F);
 }
 
-}  // namespace hfm
+}  // namespace common

@@ -5,9 +5,9 @@
 #include <limits>
 #include <string>
 
-#include "hfm/io/text.h"
+#include "common/text.h"
 
-namespace hfm::io {
+namespace common {
 
 struct Range {
   double min = -std::numeric_limits<double>::infinity();
@@ -52,4 +52,4 @@ struct Range {
   }
 };
 
-}  // namespace hfm::io
+}  // namespace common

@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-namespace hfm::io {
+namespace common {
 
 /// Shortest decimal text that reads back as exactly the same double (std::to_chars);
 /// at most std::numeric_limits<double>::max_digits10 significant digits. Non-finite values
@@ -39,4 +39,4 @@ std::string DidYouMean(std::string_view word, const std::vector<std::string>& ca
 /// `text`, shortened to at most `max_chars` characters with "..." at the end.
 std::string Abbreviate(std::string_view text, std::size_t max_chars = 60);
 
-}  // namespace hfm::io
+}  // namespace common

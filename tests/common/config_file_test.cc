@@ -1,4 +1,4 @@
-#include "hfm/io/config_file.h"
+#include "common/config_file.h"
 
 #include <unistd.h>
 
@@ -9,14 +9,14 @@
 #include <filesystem>
 #include <fstream>
 
-using hfm::InputError;
-using hfm::io::ConfigDocument;
-using hfm::io::Range;
+using common::InputError;
+using common::ConfigDocument;
+using common::Range;
 using Catch::Matchers::Contains;
 
 namespace {
 
-// Message of the InputError thrown by f (fails the test if nothing is thrown).
+// Message of the common::InputError thrown by f (fails the test if nothing is thrown).
 using hfm::testing::ErrorOf;
 
 constexpr const char* kAircraft = R"(# Sea King (test subset)

@@ -1,4 +1,4 @@
-#include "hfm/io/csv_writer.h"
+#include "common/csv_writer.h"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -16,12 +16,12 @@
 #include <fstream>
 #include <thread>
 
-#include "hfm/core/error.h"
-#include "hfm/io/file_io.h"
+#include "common/error.h"
+#include "common/file_io.h"
 
-using hfm::InputError;
-using hfm::io::CsvTable;
-using hfm::io::CsvWriter;
+using common::InputError;
+using common::CsvTable;
+using common::CsvWriter;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -51,7 +51,7 @@ TEST_CASE("csv: rows written are read back exactly, by column name", "[csv]") {
     longer << 3.0, 0.0, 0.0, 9.0, 9.0;
     w.WriteRow(longer.head(3));
   }
-  CHECK(hfm::io::ReadTextFile(path).substr(0, 23) == "time_s,u_mps,theta_deg\n");
+  CHECK(common::ReadTextFile(path).substr(0, 23) == "time_s,u_mps,theta_deg\n");
   const CsvTable t = CsvTable::ReadFile(path);
   CHECK(t.column_names() == std::vector<std::string>{"time_s", "u_mps", "theta_deg"});
   REQUIRE(t.num_rows() == 103);
@@ -89,7 +89,7 @@ TEST_CASE("csv: a writer killed mid-run leaves only complete rows", "[csv]") {
   int status = 0;
   ::waitpid(child, &status, 0);
   REQUIRE(WIFSIGNALED(status));
-  const std::string text = hfm::io::ReadTextFile(path);
+  const std::string text = common::ReadTextFile(path);
   REQUIRE(!text.empty());
   CHECK(text.back() == '\n');  // never half a row
   const CsvTable t = CsvTable::ParseString(text, path);
@@ -135,12 +135,12 @@ TEST_CASE("csv: writer misuse and unwritable paths", "[csv]") {
 TEST_CASE("atomic write: replaces the file whole and leaves no temporary", "[csv]") {
   TempDir dir("hfm_io_atomic");
   const std::string path = dir / "trim.json";
-  hfm::io::WriteFileAtomically(path, "first");
-  hfm::io::WriteFileAtomically(path, "second, longer contents");
-  CHECK(hfm::io::ReadTextFile(path) == "second, longer contents");
+  common::WriteFileAtomically(path, "first");
+  common::WriteFileAtomically(path, "second, longer contents");
+  CHECK(common::ReadTextFile(path) == "second, longer contents");
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir.path)) ++files, (void)entry;
   CHECK(files == 1);
-  CHECK_THAT(ErrorOf([&] { hfm::io::WriteFileAtomically(dir / "no/dir/x", "x"); }),
+  CHECK_THAT(ErrorOf([&] { common::WriteFileAtomically(dir / "no/dir/x", "x"); }),
              Contains("cannot write '") && Contains("No such file or directory"));
 }

@@ -18,13 +18,13 @@
 
 #include <Eigen/Core>
 
-namespace hfm::io {
+namespace common {
 
 class CsvWriter {
  public:
   /// Creates (truncates) `path` and writes the header. Column names are
   /// [A-Za-z][A-Za-z0-9_]* and should end in their unit (`time_s`, `mu_nd`); they must be
-  /// unique (std::invalid_argument otherwise). Throws hfm::InputError naming the path if
+  /// unique (std::invalid_argument otherwise). Throws InputError naming the path if
   /// the file cannot be created.
   CsvWriter(const std::string& path, std::vector<std::string> column_names);
   ~CsvWriter();
@@ -64,7 +64,7 @@ class CsvWriter {
 /// A CSV file of numbers with a header row, read whole.
 class CsvTable {
  public:
-  /// Reads a file. Throws hfm::InputError naming file, line and column on a malformed file:
+  /// Reads a file. Throws InputError naming file, line and column on a malformed file:
   /// a field that is not a number, a row with the wrong number of fields, an empty or
   /// duplicate column name. Fields may be surrounded by spaces; CRLF line ends and a missing
   /// final newline are accepted; nan/inf are read as such.
@@ -76,7 +76,7 @@ class CsvTable {
   int num_columns() const { return static_cast<int>(column_names_.size()); }
   int num_rows() const { return num_rows_; }
   bool HasColumn(const std::string& name) const;
-  /// Values of a column; throws hfm::InputError ("file: no column 'u_mp'; did you mean
+  /// Values of a column; throws InputError ("file: no column 'u_mp'; did you mean
   /// 'u_mps'? columns: ...") if absent.
   const std::vector<double>& Column(const std::string& name) const;
   Eigen::VectorXd ColumnVector(const std::string& name) const;
@@ -88,4 +88,4 @@ class CsvTable {
   int num_rows_ = 0;
 };
 
-}  // namespace hfm::io
+}  // namespace common

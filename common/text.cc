@@ -1,11 +1,11 @@
-#include "hfm/io/text.h"
+#include "common/text.h"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
 
-namespace hfm::io {
+namespace common {
 
 std::string FormatDouble(double value) {
   char buf[64];
@@ -107,4 +107,4 @@ std::string Abbreviate(std::string_view text, std::size_t max_chars) {
   return std::string(text.substr(0, max_chars - 3)) + "...";
 }
 
-}  // namespace hfm::io
+}  // namespace common

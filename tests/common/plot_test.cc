@@ -1,4 +1,4 @@
-#include "hfm/io/plot.h"
+#include "common/plot.h"
 
 #include <unistd.h>
 
@@ -9,10 +9,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "hfm/io/file_io.h"
+#include "common/file_io.h"
 
-using hfm::io::Figure;
-using hfm::io::RenderPng;
+using common::Figure;
+using common::RenderPng;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -43,7 +43,7 @@ Figure MakeFigure() {
 }  // namespace
 
 TEST_CASE("plot: renders a PNG with stacked subplots, band and dashed target", "[plot]") {
-  if (!hfm::io::IsGnuplotAvailable()) {
+  if (!common::IsGnuplotAvailable()) {
     WARN("gnuplot is not installed (Debian package gnuplot-nox): skipping the PNG check");
     return;
   }
@@ -51,18 +51,18 @@ TEST_CASE("plot: renders a PNG with stacked subplots, band and dashed target", "
   const std::string png = (dir.path / "landing.png").string();
   Figure fig = MakeFigure();
   RenderPng(fig, png);
-  const std::string bytes = hfm::io::ReadTextFile(png);
+  const std::string bytes = common::ReadTextFile(png);
   REQUIRE(bytes.size() > 8);
   CHECK(bytes.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
   CHECK(std::filesystem::exists(dir.path / "landing.dat"));
   CHECK(std::filesystem::exists(dir.path / "landing.gp"));
-  CHECK_THAT(hfm::io::ReadTextFile((dir.path / "landing.gp").string()),
+  CHECK_THAT(common::ReadTextFile((dir.path / "landing.gp").string()),
              Contains("noenhanced") && Contains("dashtype 2") && Contains("filledcurves"));
 
   fig.cols = 2;  // grid layout
   const std::string grid_png = (dir.path / "grid.png").string();
   RenderPng(fig, grid_png);
-  CHECK(hfm::io::ReadTextFile(grid_png).substr(0, 4) == "\x89PNG");
+  CHECK(common::ReadTextFile(grid_png).substr(0, 4) == "\x89PNG");
 }
 
 TEST_CASE("plot: misuse and a missing gnuplot give clear errors", "[plot]") {
@@ -77,5 +77,5 @@ TEST_CASE("plot: misuse and a missing gnuplot give clear errors", "[plot]") {
   CHECK_THROWS_AS(RenderPng(MakeFigure(), (dir.path / "x.jpg").string()), std::invalid_argument);
   CHECK_THROWS_WITH(RenderPng(MakeFigure(), png, "gnuplot-not-installed-here"),
                     Contains("gnuplot-nox"));
-  CHECK_FALSE(hfm::io::IsGnuplotAvailable("gnuplot-not-installed-here"));
+  CHECK_FALSE(common::IsGnuplotAvailable("gnuplot-not-installed-here"));
 }

@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-namespace hfm {
+namespace common {
 
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kDegPerRad = 180.0 / kPi;
@@ -24,4 +24,4 @@ constexpr double RpmToRadPerSecond(double rpm) { return rpm * kRadPerSecondPerRp
 /// Standard gravity [m/s^2] (ISO 80000-3 / ISA).
 inline constexpr double kStandardGravity = 9.80665;
 
-}  // namespace hfm
+}  // namespace common

@@ -1,4 +1,4 @@
-#include "hfm/io/plot.h"
+#include "common/plot.h"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -13,12 +13,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "hfm/io/file_io.h"
-#include "hfm/io/text.h"
+#include "common/file_io.h"
+#include "common/text.h"
 
 extern char** environ;
 
-namespace hfm::io {
+namespace common {
 
 namespace {
 
@@ -147,7 +147,7 @@ void RenderPng(const Figure& figure, const std::string& png_path, const std::str
   const int rows = (n + cols - 1) / cols;
   const int height = figure.height_px > 0 ? figure.height_px : 320 * rows;
   std::string gp;
-  gp += "# Written by hfm::io::RenderPng; run with: gnuplot " + GnuplotQuote(script.string()) + "\n";
+  gp += "# Written by RenderPng; run with: gnuplot " + GnuplotQuote(script.string()) + "\n";
   gp += "set terminal pngcairo size " + std::to_string(figure.width_px) + "," +
         std::to_string(height) + " noenhanced font 'sans,10'\n";
   gp += "set output " + GnuplotQuote(png.string()) + "\n";
@@ -211,4 +211,4 @@ void RenderPng(const Figure& figure, const std::string& png_path, const std::str
   if (messages.empty()) fs::remove(log, ec);
 }
 
-}  // namespace hfm::io
+}  // namespace common

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-namespace hfm::io {
+namespace common {
 
 struct PlotSeries {
   std::vector<double> x;
@@ -69,8 +69,8 @@ bool IsGnuplotAvailable(const std::string& gnuplot = "gnuplot");
 /// gnuplot on them. Throws std::invalid_argument for an empty figure, a subplot without
 /// series, or vectors of different sizes (naming subplot and series); std::runtime_error if
 /// gnuplot is missing ("install the Debian package gnuplot-nox"), fails (exit status and
-/// gnuplot's messages), or leaves no PNG; hfm::InputError if the files cannot be written.
+/// gnuplot's messages), or leaves no PNG; InputError if the files cannot be written.
 void RenderPng(const Figure& figure, const std::string& png_path,
                const std::string& gnuplot = "gnuplot");
 
-}  // namespace hfm::io
+}  // namespace common
