@@ -1,7 +1,8 @@
 # common: the ground floor under hfm, hmb and coupling_proto. Errors, units, the HMB reference
 # values and non-dimensionalisation (seed Table 2), file I/O (the one atomic writer), process
-# spawning, exit codes, the validated TOML reader, CSV and plots. Depends on Eigen (header-only)
-# and the standard library only; nothing here knows about helicopters or flow solvers.
+# spawning, exit codes, the validated TOML reader, CSV and plots. Depends on Eigen (header-only),
+# toml++ (private: no toml++ type in a header) and the standard library; nothing here knows
+# about helicopters or flow solvers.
 add_library(common STATIC
   config_file.cc
   csv_writer.cc
@@ -9,7 +10,9 @@ add_library(common STATIC
   plot.cc
   text.cc)
 add_library(common::common ALIAS common)
-target_link_libraries(common PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:skdi_warnings>)
+find_package(tomlplusplus 3 REQUIRED)  # Debian libtomlplusplus-dev: the TOML parser under config_file
+target_link_libraries(common PUBLIC Eigen3::Eigen
+  PRIVATE tomlplusplus::tomlplusplus $<BUILD_INTERFACE:skdi_warnings>)
 target_include_directories(common PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -18,4 +21,4 @@ set_target_properties(common PROPERTIES EXPORT_NAME common OUTPUT_NAME skdi_comm
 
 # find_package(skdi_common) -> common::common (the hfm, hmb and coupling packages find it).
 skdi_install_package(NAME skdi_common NAMESPACE common TARGETS common
-  HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR} DEPENDENCIES "Eigen3 3.4 NO_MODULE")
+  HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR} DEPENDENCIES "Eigen3 3.4 NO_MODULE" "tomlplusplus 3")

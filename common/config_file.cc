@@ -1,9 +1,14 @@
 #include "common/config_file.h"
 
 #include <algorithm>
-#include <cctype>
-#include <functional>
+#include <cfenv>
+#include <cmath>
 #include <filesystem>
+#include <regex>
+#include <sstream>
+#include <tuple>
+
+#include <toml++/toml.h>
 
 #include "common/file_io.h"
 #include "common/text.h"
@@ -11,8 +16,6 @@
 namespace common {
 
 namespace {
-
-constexpr int kMaxListDepth = 16;
 
 bool IsIdentifierStart(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
@@ -22,29 +25,6 @@ bool IsIdentifierChar(char c) { return IsIdentifierStart(c) || (c >= '0' && c <=
 bool IsIdentifier(std::string_view s) {
   if (s.empty() || !IsIdentifierStart(s.front())) return false;
   return std::all_of(s.begin(), s.end(), IsIdentifierChar);
-}
-
-bool IsSectionName(std::string_view s) {
-  while (true) {
-    const std::size_t dot = s.find('.');
-    if (!IsIdentifier(s.substr(0, dot))) return false;
-    if (dot == std::string_view::npos) return true;
-    s.remove_prefix(dot + 1);
-  }
-}
-
-std::string Quote(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default: out += c;
-    }
-  }
-  return out + "\"";
 }
 
 std::string ResolveAgainst(const std::string& base_dir, const std::string& relative) {
@@ -66,269 +46,161 @@ std::string JoinQuoted(const std::vector<std::string>& items) {
   return out;
 }
 
-/// Character-level parser of one config text; builds the sections.
-class Parser {
- public:
-  Parser(std::string_view text, const std::string& source) : t_(text), source_(source) {}
+using Position = std::pair<int, int>;  // (line, column), 1-based; for sorting into file order
 
-  std::vector<std::unique_ptr<ConfigSection>> Run(
-      const std::function<std::unique_ptr<ConfigSection>(std::string, int)>& make_section,
-      const std::function<void(ConfigSection&, std::string, ConfigValue, int)>& add_entry,
-      const std::function<int(const ConfigSection&, const std::string&)>& find_key) {
-    std::vector<std::unique_ptr<ConfigSection>> sections;
-    while (!AtEnd()) {
-      SkipSpaces();
-      SkipComment();
-      if (AtEnd()) break;
-      if (Peek() == '\n') {
-        NextLine();
-        continue;
+Position PositionOf(const toml::source_region& r) {
+  return {static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
+}
+
+/// toml++'s tree -> ConfigValue (members of inline tables in file order).
+ConfigValue Convert(const toml::node& node) {
+  ConfigValue v;
+  switch (node.type()) {
+    case toml::node_type::integer:
+      v.kind = ConfigValue::Kind::kInteger;
+      v.integer = node.as_integer()->get();
+      v.number = static_cast<double>(v.integer);
+      break;
+    case toml::node_type::floating_point:
+      v.kind = ConfigValue::Kind::kFloat;
+      v.number = node.as_floating_point()->get();
+      break;
+    case toml::node_type::boolean:
+      v.kind = ConfigValue::Kind::kBool;
+      v.boolean = node.as_boolean()->get();
+      break;
+    case toml::node_type::string:
+      v.kind = ConfigValue::Kind::kString;
+      v.text = node.as_string()->get();
+      break;
+    case toml::node_type::array:
+      v.kind = ConfigValue::Kind::kList;
+      for (const toml::node& item : *node.as_array()) v.items.push_back(Convert(item));
+      break;
+    case toml::node_type::table: {
+      v.kind = ConfigValue::Kind::kTable;
+      std::vector<std::tuple<Position, std::string, const toml::node*>> members;
+      for (auto&& [k, member] : *node.as_table())
+        members.emplace_back(PositionOf(k.source()), std::string(k.str()), &member);
+      std::sort(members.begin(), members.end(),
+                [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+      for (const auto& [pos, k, member] : members) {
+        v.keys.push_back(k);
+        v.items.push_back(Convert(*member));
       }
-      if (Peek() == '[') {
-        const int line = line_;
-        std::string name = ParseHeader();
-        for (const auto& s : sections) {
-          if (s->name() == name)
-            Fail(line, "duplicate section [" + name + "] (first on line " +
-                           std::to_string(s->line()) + "); merge the two into one");
-        }
-        sections.push_back(make_section(std::move(name), line));
-      } else {
-        const int line = line_;
-        std::string key = ParseKey(sections.empty() ? nullptr : sections.back().get());
-        ConfigSection& section = *sections.back();
-        section_name_ = section.name();
-        key_ = key;
-        if (const int first = find_key(section, key); first > 0)
-          Fail(line, "[" + section.name() + "] duplicate key '" + key + "' (first set on line " +
-                         std::to_string(first) + "); remove one of them");
-        SkipSpaces();
-        if (AtLineEnd() || Peek() == '#')
-          Fail(line, "[" + section.name() + "] " + key + " = : missing value after '='");
-        ConfigValue value = ParseValue(0);
-        SkipSpaces();
-        SkipComment();
-        if (!AtLineEnd()) {
-          Fail(line_, "[" + section.name() + "] " + key + " = " + Abbreviate(value.ToText()) +
-                          ": unexpected text '" + Abbreviate(RestOfLine()) +
-                          "' after the value; quote a string that contains spaces, e.g. "
-                          "\"a b\", and separate list entries with ','");
-        }
-        add_entry(section, std::move(key), std::move(value), line);
-      }
-      if (!AtEnd()) NextLine();  // at '\n'
+      break;
     }
-    return sections;
-  }
-
- private:
-  [[noreturn]] void Fail(int line, const std::string& message) const {
-    throw InputError(source_ + ":" + std::to_string(line) + ": " + message);
-  }
-  bool AtEnd() const { return pos_ >= t_.size(); }
-  char Peek() const { return t_[pos_]; }
-  bool AtLineEnd() const { return AtEnd() || Peek() == '\n'; }
-  void NextLine() {
-    ++pos_;
-    ++line_;
-  }
-  void SkipSpaces() {
-    while (!AtEnd() && (Peek() == ' ' || Peek() == '\t' || Peek() == '\r')) ++pos_;
-  }
-  void SkipComment() {
-    if (!AtEnd() && Peek() == '#')
-      while (!AtLineEnd()) ++pos_;
-  }
-  void SkipBlankSpace() {  // spaces, comments and newlines (inside lists)
-    while (true) {
-      SkipSpaces();
-      SkipComment();
-      if (!AtEnd() && Peek() == '\n') {
-        NextLine();
-        continue;
-      }
-      return;
+    default: {  // date, time, date-time
+      v.kind = ConfigValue::Kind::kDateTime;
+      std::ostringstream os;
+      node.visit([&](auto&& x) { os << x; });
+      v.text = os.str();
     }
   }
-  std::string RestOfLine() const {
-    std::size_t end = t_.find('\n', pos_);
-    if (end == std::string_view::npos) end = t_.size();
-    std::string rest(t_.substr(pos_, end - pos_));
-    while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\r' || rest.back() == '\t'))
-      rest.pop_back();
-    return rest;
-  }
-  std::string Context() const { return "[" + section_name_ + "] " + key_; }
+  return v;
+}
 
-  std::string ParseHeader() {
-    const int line = line_;
-    ++pos_;  // '['
-    const std::size_t begin = pos_;
-    while (!AtLineEnd() && Peek() != ']') ++pos_;
-    if (AtLineEnd())
-      Fail(line, "unterminated section header '[" + Abbreviate(t_.substr(begin, pos_ - begin)) +
-                     "'; add the closing ']'");
-    std::string name(t_.substr(begin, pos_ - begin));
-    ++pos_;  // ']'
-    const auto first = name.find_first_not_of(" \t");
-    const auto last = name.find_last_not_of(" \t");
-    name = first == std::string::npos ? std::string() : name.substr(first, last - first + 1);
-    if (!IsSectionName(name))
-      Fail(line, "invalid section name [" + name +
-                     "]: expected names of letters, digits and '_' joined by '.', e.g. "
-                     "[rotor.main]");
-    SkipSpaces();
-    SkipComment();
-    if (!AtLineEnd())
-      Fail(line, "unexpected text '" + Abbreviate(RestOfLine()) + "' after section header [" +
-                     name + "]; put keys on their own lines");
-    return name;
-  }
+bool AllFinite(const ConfigValue& v) {
+  if (v.kind == ConfigValue::Kind::kFloat) return std::isfinite(v.number);
+  return std::all_of(v.items.begin(), v.items.end(), [](const auto& x) { return AllFinite(x); });
+}
 
-  std::string ParseKey(const ConfigSection* section) {
-    const int line = line_;
-    const std::size_t begin = pos_;
-    while (!AtLineEnd() && Peek() != '=' && Peek() != ' ' && Peek() != '\t' && Peek() != '#' &&
-           Peek() != '\r')
-      ++pos_;
-    std::string key(t_.substr(begin, pos_ - begin));
-    const std::string where = section ? "[" + section->name() + "] " : std::string();
-    if (key.empty())
-      Fail(line, where + "missing key before '='; write 'key = value'");
-    if (!IsIdentifier(key))
-      Fail(line, where + "invalid key '" + Abbreviate(key) +
-                     "': expected letters, digits and '_', starting with a letter or '_' "
-                     "(e.g. radius_m)");
-    SkipSpaces();
-    if (AtLineEnd() || Peek() != '=')
-      Fail(line, where + "missing '=' after key '" + key + "'; write '" + key + " = value'");
-    if (!section)
-      Fail(line, "key '" + key + "' is outside any section; add a [section] header above it");
-    ++pos_;  // '='
-    return key;
+/// Line `line` (1-based) of `text`, without its end of line.
+std::string LineAt(std::string_view text, std::size_t line) {
+  std::size_t pos = 0;
+  for (std::size_t l = 1; l < line && pos != std::string_view::npos; ++l) {
+    pos = text.find('\n', pos);
+    if (pos != std::string_view::npos) ++pos;
   }
+  if (pos == std::string_view::npos) return {};
+  std::size_t end = text.find('\n', pos);
+  if (end == std::string_view::npos) end = text.size();
+  std::string out(text.substr(pos, end - pos));
+  if (!out.empty() && out.back() == '\r') out.pop_back();
+  return out;
+}
 
-  ConfigValue ParseValue(int depth) {
-    ConfigValue value;
-    const char c = Peek();
-    if (c == '"') {
-      value.kind = ConfigValue::Kind::kString;
-      const int line = line_;
-      ++pos_;
-      while (true) {
-        if (AtLineEnd())
-          Fail(line, Context() + ": unterminated string; add the closing '\"' on the same line");
-        const char d = Peek();
-        ++pos_;
-        if (d == '"') break;
-        if (d == '\\') {
-          if (AtLineEnd())
-            Fail(line, Context() + ": unterminated string; add the closing '\"' on the same line");
-          const char e = Peek();
-          ++pos_;
-          switch (e) {
-            case '"': value.text += '"'; break;
-            case '\\': value.text += '\\'; break;
-            case 'n': value.text += '\n'; break;
-            case 't': value.text += '\t'; break;
-            default:
-              Fail(line, Context() + ": unknown escape '\\" + std::string(1, e) +
-                             "' in string; use \\\\ for a backslash (escapes: \\\" \\\\ \\n \\t)");
-          }
-        } else {
-          value.text += d;
-        }
-      }
-      return value;
-    }
-    if (c == '[') {
-      if (depth >= kMaxListDepth)
-        Fail(line_, Context() + ": lists nested deeper than " + std::to_string(kMaxListDepth));
-      value.kind = ConfigValue::Kind::kList;
-      const int open_line = line_;
-      ++pos_;
-      SkipBlankSpace();
-      if (!AtEnd() && Peek() == ']') {
-        ++pos_;
-        return value;
-      }
-      while (true) {
-        if (AtEnd())
-          Fail(open_line, Context() + ": unterminated list (opened on line " +
-                              std::to_string(open_line) + "); add the closing ']'");
-        if (Peek() == ']' || Peek() == ',')
-          Fail(line_, Context() + ": expected a list entry before '" + std::string(1, Peek()) +
-                          "'");
-        value.items.push_back(ParseValue(depth + 1));
-        SkipBlankSpace();
-        if (AtEnd())
-          Fail(open_line, Context() + ": unterminated list (opened on line " +
-                              std::to_string(open_line) + "); add the closing ']'");
-        if (Peek() == ']') {
-          ++pos_;
-          return value;
-        }
-        if (Peek() != ',')
-          Fail(line_, Context() + ": expected ',' or ']' in the list opened on line " +
-                          std::to_string(open_line) + ", got '" + Abbreviate(RestOfLine(), 20) +
-                          "'");
-        ++pos_;
-        SkipBlankSpace();
-      }
-    }
-    const std::size_t begin = pos_;
-    while (!AtLineEnd()) {
-      const char d = Peek();
-      if (d == ' ' || d == '\t' || d == '\r' || d == ',' || d == '[' || d == ']' || d == '#' ||
-          d == '"' || d == '=')
-        break;
-      ++pos_;
-    }
-    value.text = std::string(t_.substr(begin, pos_ - begin));
-    if (value.text.empty())
-      Fail(line_, Context() + ": expected a value, got '" + Abbreviate(RestOfLine(), 20) + "'");
-    if (ParseFiniteDouble(value.text)) {
-      value.kind = ConfigValue::Kind::kNumber;
-      return value;
-    }
-    std::string lower = value.text;
-    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    std::string_view unsigned_lower = lower;
-    if (!unsigned_lower.empty() && (unsigned_lower[0] == '+' || unsigned_lower[0] == '-'))
-      unsigned_lower.remove_prefix(1);
-    if (unsigned_lower == "nan" || unsigned_lower == "inf" || unsigned_lower == "infinity")
-      Fail(line_, Context() + ": non-finite number '" + value.text +
-                      "' is not allowed; expected a finite number");
-    const bool numeric_chars =
-        std::all_of(lower.begin(), lower.end(),
-                    [](char ch) {
-                      return (ch >= '0' && ch <= '9') || ch == '.' || ch == '+' || ch == '-' ||
-                             ch == 'e';
-                    }) &&
-        std::any_of(lower.begin(), lower.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-    if (numeric_chars)
-      Fail(line_, Context() + ": '" + value.text +
-                      "' is not a valid finite number (or is out of the range of a double)");
-    value.kind = ConfigValue::Kind::kWord;
-    return value;
+bool IsTomlValue(const std::string& value) {
+  try {
+    (void)toml::parse("x = " + value);
+    return true;
+  } catch (const toml::parse_error&) {
+    return false;
   }
+}
 
-  std::string_view t_;
-  const std::string& source_;
-  std::size_t pos_ = 0;
-  int line_ = 1;
-  std::string section_name_;
-  std::string key_;
-};
+/// toml++'s parse error as "source:line:col: description", with a hint for the mistake the
+/// project's former, TOML-like format allowed: a string without quotes.
+InputError ParseError(const toml::parse_error& e, std::string_view text,
+                      const std::string& source) {
+  const auto& where = e.source().begin;
+  std::string message = source + ":" + std::to_string(where.line) + ":" +
+                        std::to_string(where.column) + ": " + std::string(e.description());
+  if (message.find("cannot redefine existing") != std::string::npos) {
+    message += "; a key or a table may be set only once in a file: remove or merge the duplicate";
+    return InputError(message);
+  }
+  // "key = word # comment" where the word is not a TOML value: suggest quoting it. The regex
+  // only picks the line apart for the message; toml++ judges what is valid.
+  static const std::regex kKeyWord(R"(^\s*([A-Za-z0-9_-]+)\s*=\s*([A-Za-z_./~][^#"']*?)\s*(#.*)?$)");
+  const std::string line = LineAt(text, where.line);
+  std::smatch m;
+  if (std::regex_match(line, m, kKeyWord) && !IsTomlValue(m[2].str())) {
+    message += "; a string must be quoted: " + m[1].str() + " = \"" + m[2].str() + "\"";
+  } else if (message.find("could not determine value type") != std::string::npos) {
+    std::size_t begin = std::min<std::size_t>(where.column > 0 ? where.column - 1 : 0, line.size());
+    std::size_t end = begin;
+    while (end < line.size() && std::string_view(" \t,[]#={}\"'").find(line[end]) ==
+                                    std::string_view::npos)
+      ++end;
+    const std::string word = line.substr(begin, end - begin);
+    if (!word.empty() && (IsIdentifierStart(word[0]) || word[0] == '.' || word[0] == '/'))
+      message += "; a string must be quoted: \"" + word + "\"";
+  }
+  return InputError(message);
+}
 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+std::string FormatConfigNumber(double value) {
+  std::string s = FormatDouble(value);
+  if (s.find_first_not_of("-0123456789") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string FormatConfigString(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\b': out += "\\b"; break;
+      case '\t': out += "\\t"; break;
+      case '\n': out += "\\n"; break;
+      case '\f': out += "\\f"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+          constexpr const char* kHex = "0123456789ABCDEF";
+          out += "\\u00";
+          out += kHex[(static_cast<unsigned char>(c) >> 4) & 0xf];
+          out += kHex[static_cast<unsigned char>(c) & 0xf];
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
 std::string ConfigValue::ToText() const {
   switch (kind) {
-    case Kind::kNumber:
-    case Kind::kWord: return text;
-    case Kind::kString: return Quote(text);
+    case Kind::kInteger: return std::to_string(integer);
+    case Kind::kFloat: return FormatConfigNumber(number);
+    case Kind::kBool: return boolean ? "true" : "false";
+    case Kind::kString: return FormatConfigString(text);
+    case Kind::kDateTime: return text;
     case Kind::kList: {
       std::string out = "[";
       for (std::size_t i = 0; i < items.size(); ++i) {
@@ -337,8 +209,30 @@ std::string ConfigValue::ToText() const {
       }
       return out + "]";
     }
+    case Kind::kTable: {
+      if (items.empty()) return "{}";
+      std::string out = "{ ";
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        if (i > 0) out += ", ";
+        out += keys[i] + " = " + items[i].ToText();
+      }
+      return out + " }";
+    }
   }
   return text;
+}
+
+std::string ConfigValue::TypeName() const {
+  switch (kind) {
+    case Kind::kInteger: return "an integer";
+    case Kind::kFloat: return "a float";
+    case Kind::kBool: return "a boolean";
+    case Kind::kString: return "a string";
+    case Kind::kList: return "a list";
+    case Kind::kTable: return "a table";
+    case Kind::kDateTime: return "a date-time";
+  }
+  return "a value";
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -385,6 +279,11 @@ InputError ConfigSection::ValueError(const Entry& entry, const std::string& expe
                     expected);
 }
 
+namespace {
+// " (got a string)": the type named when it is the wrong one.
+std::string Got(const ConfigValue& v) { return " (got " + v.TypeName() + ")"; }
+}  // namespace
+
 InputError ConfigSection::MakeError(const std::string& key, const std::string& message) const {
   for (const Entry& e : entries_) {
     if (e.key == key)
@@ -401,11 +300,10 @@ InputError ConfigSection::MakeSectionError(const std::string& message) const {
 
 double ConfigSection::ToDouble(const Entry& entry, const ConfigValue& value, const Range& range,
                                const std::string& expected) const {
-  if (value.kind != ConfigValue::Kind::kNumber) throw ValueError(entry, expected);
-  const auto x = ParseFiniteDouble(value.text);
-  COMMON_ASSERT(x.has_value());  // checked by the parser
-  if (!range.Contains(*x)) throw ValueError(entry, expected);
-  return *x;
+  if (!value.is_number()) throw ValueError(entry, expected + Got(value));
+  COMMON_ASSERT(std::isfinite(value.number));  // checked when the document was read
+  if (!range.Contains(value.number)) throw ValueError(entry, expected);
+  return value.number;
 }
 
 double ConfigSection::GetDouble(const std::string& key, const Range& range) const {
@@ -423,10 +321,9 @@ int ConfigSection::GetInt(const std::string& key, int min, int max) const {
   const std::string expected =
       "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   const Entry& e = Require(key, expected);
-  if (e.value.kind != ConfigValue::Kind::kNumber) throw ValueError(e, expected);
-  const auto x = ParseInt64(e.value.text);
-  if (!x || *x < min || *x > max) throw ValueError(e, expected);
-  return static_cast<int>(*x);
+  if (e.value.kind != ConfigValue::Kind::kInteger) throw ValueError(e, expected + Got(e.value));
+  if (e.value.integer < min || e.value.integer > max) throw ValueError(e, expected);
+  return static_cast<int>(e.value.integer);
 }
 
 std::optional<int> ConfigSection::GetOptionalInt(const std::string& key, int min, int max) const {
@@ -437,11 +334,8 @@ std::optional<int> ConfigSection::GetOptionalInt(const std::string& key, int min
 bool ConfigSection::GetBool(const std::string& key) const {
   const std::string expected = "true or false";
   const Entry& e = Require(key, expected);
-  if (e.value.kind == ConfigValue::Kind::kWord) {
-    if (e.value.text == "true") return true;
-    if (e.value.text == "false") return false;
-  }
-  throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kBool) throw ValueError(e, expected + Got(e.value));
+  return e.value.boolean;
 }
 
 std::optional<bool> ConfigSection::GetOptionalBool(const std::string& key) const {
@@ -452,7 +346,7 @@ std::optional<bool> ConfigSection::GetOptionalBool(const std::string& key) const
 std::string ConfigSection::GetString(const std::string& key) const {
   const std::string expected = "a string";
   const Entry& e = Require(key, expected);
-  if (e.value.kind == ConfigValue::Kind::kList) throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kString) throw ValueError(e, expected + Got(e.value));
   return e.value.text;
 }
 
@@ -463,7 +357,7 @@ std::optional<std::string> ConfigSection::GetOptionalString(const std::string& k
 
 std::string ConfigSection::ToEnum(const Entry& e, const std::vector<std::string>& allowed) const {
   const std::string expected = "one of " + JoinQuoted(allowed);
-  if (e.value.kind == ConfigValue::Kind::kList) throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kString) throw ValueError(e, expected + Got(e.value));
   if (std::find(allowed.begin(), allowed.end(), e.value.text) == allowed.end())
     throw ValueError(e, expected + DidYouMean(e.value.text, allowed));
   return e.value.text;
@@ -483,8 +377,8 @@ std::optional<std::string> ConfigSection::GetOptionalEnum(
 std::string ConfigSection::GetPath(const std::string& key) const {
   const std::string expected = "a file path";
   const Entry& e = Require(key, expected);
-  if (e.value.kind == ConfigValue::Kind::kList || e.value.text.empty())
-    throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kString) throw ValueError(e, expected + Got(e.value));
+  if (e.value.text.empty()) throw ValueError(e, expected);
   return ResolveAgainst(base_dir_, e.value.text);
 }
 
@@ -495,18 +389,17 @@ std::vector<double> ConfigSection::GetDoubleList(const std::string& key,
                               : std::string("a list of numbers");
   if (!range.is_unbounded()) expected += " in " + range.ToString();
   const Entry& e = Require(key, expected);
-  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected + Got(e.value));
   if (size && e.value.items.size() != *size)
     throw ValueError(e, expected + ", got " + std::to_string(e.value.items.size()));
   std::vector<double> out;
   for (std::size_t i = 0; i < e.value.items.size(); ++i) {
     const ConfigValue& item = e.value.items[i];
-    const auto x = item.kind == ConfigValue::Kind::kNumber ? ParseFiniteDouble(item.text)
-                                                           : std::nullopt;
-    if (!x || !range.Contains(*x))
+    if (!item.is_number() || !range.Contains(item.number))
       throw ValueError(e, expected + "; entry " + std::to_string(i + 1) + " is " +
-                              Abbreviate(item.ToText(), 30));
-    out.push_back(*x);
+                              Abbreviate(item.ToText(), 30) +
+                              (item.is_number() ? std::string() : Got(item)));
+    out.push_back(item.number);
   }
   return out;
 }
@@ -521,14 +414,15 @@ std::vector<std::string> ConfigSection::GetStringList(const std::string& key,
   const std::string expected = size ? "a list of " + std::to_string(*size) + " strings"
                                     : std::string("a list of strings");
   const Entry& e = Require(key, expected);
-  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected + Got(e.value));
   if (size && e.value.items.size() != *size)
     throw ValueError(e, expected + ", got " + std::to_string(e.value.items.size()));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < e.value.items.size(); ++i) {
     const ConfigValue& item = e.value.items[i];
-    if (item.kind == ConfigValue::Kind::kList)
-      throw ValueError(e, expected + "; entry " + std::to_string(i + 1) + " is a list");
+    if (item.kind != ConfigValue::Kind::kString)
+      throw ValueError(e, expected + "; entry " + std::to_string(i + 1) + " is " +
+                              Abbreviate(item.ToText(), 30) + Got(item));
     out.push_back(item.text);
   }
   return out;
@@ -542,7 +436,7 @@ Eigen::MatrixXd ConfigSection::GetMatrix(const std::string& key, int rows, int c
                                        : std::string("a matrix");
   const std::string expected = dims + " written as a list of rows, e.g. [[1, 2], [3, 4]]";
   const Entry& e = Require(key, expected);
-  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected);
+  if (e.value.kind != ConfigValue::Kind::kList) throw ValueError(e, expected + Got(e.value));
   const auto& row_values = e.value.items;
   const int num_rows = static_cast<int>(row_values.size());
   if (rows >= 0 && num_rows != rows)
@@ -564,12 +458,11 @@ Eigen::MatrixXd ConfigSection::GetMatrix(const std::string& key, int rows, int c
     const ConfigValue& row = row_values[static_cast<std::size_t>(i)];
     for (int j = 0; j < num_cols; ++j) {
       const ConfigValue& item = row.items[static_cast<std::size_t>(j)];
-      const auto x = item.kind == ConfigValue::Kind::kNumber ? ParseFiniteDouble(item.text)
-                                                             : std::nullopt;
-      if (!x)
+      if (!item.is_number())
         throw ValueError(e, expected + "; row " + std::to_string(i + 1) + " entry " +
-                                std::to_string(j + 1) + " is " + Abbreviate(item.ToText(), 30));
-      m(i, j) = *x;
+                                std::to_string(j + 1) + " is " + Abbreviate(item.ToText(), 30) +
+                                Got(item));
+      m(i, j) = item.number;
     }
   }
   return m;
@@ -584,28 +477,127 @@ ConfigDocument ConfigDocument::ParseFile(const std::string& path) {
   return ParseString(ReadTextFile(path), path);
 }
 
+/// Turns toml++'s tree into sections: one per table, named by its dotted path.
+class ConfigSectionBuilder {
+ public:
+  ConfigSectionBuilder(const std::string& source, const std::string& base_dir)
+      : source_(source), base_dir_(base_dir) {}
+
+  [[noreturn]] void Fail(const toml::source_region& where, const std::string& message) const {
+    throw InputError(source_ + ":" + std::to_string(where.begin.line) + ": " + message);
+  }
+
+  // The members of `table` in file order.
+  static std::vector<std::pair<const toml::key*, const toml::node*>> Members(
+      const toml::table& table) {
+    std::vector<std::pair<const toml::key*, const toml::node*>> out;
+    for (auto&& [k, v] : table) out.emplace_back(&k, &v);
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+      return PositionOf(a.first->source()) < PositionOf(b.first->source());
+    });
+    return out;
+  }
+
+  void CheckNotArrayOfTables(const std::string& path, const toml::node& node) const {
+    const toml::array* a = node.as_array();
+    if (a && !a->empty() && a->is_array_of_tables())
+      Fail(node.source(), "[[" + path + "]]: arrays of tables are not supported; write one [" +
+                              path + ".<label>] section per entry");
+  }
+
+  void AddRoot(const toml::table& root) {
+    for (const auto& [k, node] : Members(root)) {
+      const std::string key(k->str());
+      if (const toml::table* t = node->as_table()) {
+        AddTable(key, *k, *t);
+        continue;
+      }
+      CheckNotArrayOfTables(key, *node);
+      Fail(k->source(), "key '" + key + "' is outside any section; add a [section] header above it");
+    }
+  }
+
+  void AddTable(const std::string& name, const toml::key& key, const toml::table& table) {
+    if (!IsIdentifier(key.str()))
+      Fail(key.source(), "invalid section name [" + name +
+                             "]: expected names of letters, digits and '_' joined by '.', e.g. "
+                             "[rotor.main]");
+    auto section = std::unique_ptr<ConfigSection>(new ConfigSection());
+    ConfigSection& s = *section;
+    s.name_ = name;
+    s.source_name_ = source_;
+    s.base_dir_ = base_dir_;
+    const bool has_own_position = table.source().begin.line > 0;
+    s.line_ = static_cast<int>(has_own_position ? table.source().begin.line
+                                                : key.source().begin.line);
+    positions_.push_back(has_own_position ? PositionOf(table.source()) : PositionOf(key.source()));
+    sections_.push_back(std::move(section));
+    std::vector<std::pair<std::string, std::pair<const toml::key*, const toml::table*>>> sub;
+    bool has_values = false;
+    for (const auto& [k, node] : Members(table)) {
+      const std::string member(k->str());
+      if (const toml::table* t = node->as_table()) {
+        sub.push_back({name + "." + member, {k, t}});
+        continue;
+      }
+      has_values = true;
+      if (!IsIdentifier(member))
+        Fail(k->source(), "[" + name + "] invalid key '" + Abbreviate(member) +
+                              "': expected letters, digits and '_', starting with a letter or "
+                              "'_' (e.g. radius_m)");
+      CheckNotArrayOfTables(name + "." + member, *node);
+      ConfigValue value = Convert(*node);
+      if (!AllFinite(value))
+        Fail(k->source(), "[" + name + "] " + member + " = " + Abbreviate(value.ToText()) +
+                              ": non-finite numbers (nan, inf) are not allowed; expected a "
+                              "finite number");
+      s.entries_.push_back({member, std::move(value), static_cast<int>(k->source().begin.line)});
+    }
+    s.listed_ = has_values || table.empty();
+    for (const auto& [sub_name, kt] : sub) AddTable(sub_name, *kt.first, *kt.second);
+  }
+
+  /// The sections in file order.
+  std::vector<std::unique_ptr<ConfigSection>> Take() {
+    std::vector<std::size_t> order(sections_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return positions_[a] < positions_[b]; });
+    std::vector<std::unique_ptr<ConfigSection>> out;
+    for (std::size_t i : order) out.push_back(std::move(sections_[i]));
+    return out;
+  }
+
+ private:
+  const std::string& source_;
+  const std::string& base_dir_;
+  std::vector<std::unique_ptr<ConfigSection>> sections_;
+  std::vector<Position> positions_;
+};
+
 ConfigDocument ConfigDocument::ParseString(std::string_view text, std::string source_name) {
   ConfigDocument doc;
   doc.path_ = std::move(source_name);
   doc.base_dir_ = BaseDirOf(doc.path_);
-  Parser parser(text, doc.path_);
-  doc.sections_ = parser.Run(
-      [&](std::string name, int line) {
-        auto s = std::unique_ptr<ConfigSection>(new ConfigSection());
-        s->name_ = std::move(name);
-        s->line_ = line;
-        s->source_name_ = doc.path_;
-        s->base_dir_ = doc.base_dir_;
-        return s;
-      },
-      [](ConfigSection& s, std::string key, ConfigValue value, int line) {
-        s.entries_.push_back({std::move(key), std::move(value), line, false});
-      },
-      [](const ConfigSection& s, const std::string& key) {
-        for (const auto& e : s.entries_)
-          if (e.key == key) return e.line;
-        return 0;
-      });
+  toml::table root;
+  {
+    // A number too large for a double ("1e400") is bad input, reported as such, not a
+    // floating-point trap (the tests enable FE_OVERFLOW traps): parse in non-stop mode, then
+    // restore the caller's floating-point environment, flags included.
+    std::fenv_t caller_env;
+    std::feholdexcept(&caller_env);
+    try {
+      root = toml::parse(text, std::string_view(doc.path_));
+    } catch (const toml::parse_error& e) {
+      InputError error = ParseError(e, text, doc.path_);
+      std::fesetenv(&caller_env);
+      throw error;
+    }
+    std::fesetenv(&caller_env);
+  }
+  ConfigSectionBuilder builder(doc.path_, doc.base_dir_);
+  builder.AddRoot(root);
+  doc.sections_ = builder.Take();
   return doc;
 }
 
@@ -631,7 +623,7 @@ const ConfigSection& ConfigDocument::Section(const std::string& name) const {
   }
   std::vector<std::string> unread;
   for (const auto& s : sections_)
-    if (!s->consumed_) unread.push_back(s->name());
+    if (!s->consumed_ && s->listed_) unread.push_back(s->name());
   std::string hint;
   if (const auto best = SuggestClosest(name, unread)) {
     for (const auto& s : sections_)
@@ -646,7 +638,8 @@ const ConfigSection& ConfigDocument::Section(const std::string& name) const {
 std::vector<std::string> ConfigDocument::SectionNames(std::string_view prefix) const {
   std::vector<std::string> names;
   for (const auto& s : sections_)
-    if (std::string_view(s->name()).substr(0, prefix.size()) == prefix) names.push_back(s->name());
+    if (s->listed_ && std::string_view(s->name()).substr(0, prefix.size()) == prefix)
+      names.push_back(s->name());
   return names;
 }
 
@@ -658,6 +651,7 @@ void ConfigDocument::CheckAllConsumed() const {
                      [&](const auto& s) { return s->name() == q; }))
       missing_sections.push_back(q);
   for (const auto& s : sections_) {
+    if (!s->listed_) continue;  // a table of sub-tables only: nothing of its own to read
     const std::string where = path_ + ":" + std::to_string(s->line()) + ": ";
     if (!s->consumed_) {
       std::string hint = DidYouMean(s->name(), missing_sections, "[", "]");

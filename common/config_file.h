@@ -1,17 +1,23 @@
-// The project's typed config format (aircraft files, hmb case files, trajectories, gains).
+// The project's input files (aircraft files, hmb case files, trajectories, gain schedules,
+// autopilot weights) are TOML (https://toml.io/en/v1.0.0), parsed by toml++; this reader adds the
+// project's validation on top: typed getters with ranges, units in the key names, unknown keys
+// and sections reported with "did you mean", messages naming file, line, key and value.
 //
 //   # comment to end of line (also after values)
-//   [rotor.main]                      # section; dotted names allowed
-//   radius_m = 9.4488                 # number (finite only; "nan"/"inf" rejected)
-//   p_BH_B_m = [0.31, 0.0, -2.58]     # list
-//   name = "Sea King"                 # quoted string (escapes \" \\ \n \t), or a bare word
-//   aerofoil = data/naca0012.csv      # bare word: no spaces, quotes, brackets, '#', ',' or '='
+//   [rotor.main]                      # section = a TOML table, named by its dotted path
+//   radius_m = 9.4488                 # number: a TOML float or integer (nan/inf rejected)
+//   num_blades = 5                    # integer (GetInt accepts TOML integers only)
+//   p_BH_B_m = [0.31, 0.0, -2.58]     # list (TOML array)
+//   name = "Sea King"                 # string (always quoted)
 //   teetering = false                 # true / false
 //   A = [[1, 2],                      # nested lists (matrices); a list may span lines
 //        [3, 4]]
 //
-// Keys are [A-Za-z_][A-Za-z0-9_]*, section names are such identifiers joined by '.'; every key
-// belongs to a section. Duplicate keys or sections are errors.
+// Sections are the tables that hold values (or are empty): [rotor.main] is the section
+// "rotor.main"; its parent table "rotor", which holds only sub-tables, is not listed by
+// SectionNames() and never reported as unread. Keys are [A-Za-z_][A-Za-z0-9_]*; every value
+// belongs to a section (no keys at the top of the file). Duplicate keys and tables are TOML
+// errors. Arrays of tables ([[x]]) are not used by any input file and are rejected.
 //
 // Usage: parse once at the edge, read every value through a typed getter that validates it,
 // then call CheckAllConsumed() so that a misspelt or unknown key is an error, not silently
@@ -23,13 +29,17 @@
 //   ...
 //   doc.CheckAllConsumed();
 //
-// Errors are InputError; every message starts with "file:line: " and names the section,
-// the key, the value and what was expected, e.g.
-//   sea_king.cfg:12: [rotor.main] radius_m = -3: expected a number in (0, 50]
+// Errors are InputError. A TOML syntax error reads "file:line:col: <toml++'s description>";
+// every other message starts with "file:line: " and names the section, the key, the value (as
+// TOML text) and what was expected, e.g.
+//   sea_king.toml:12: [rotor.main] radius_m = -3: expected a number in (0, 50]
+//   sea_king.toml:14: [rotor.main] spin = 1: expected one of 'cw_about_thrust_axis' or ... (got an integer)
 // The getters are const: the record of what has been read is bookkeeping, not content.
+// toml++ is an implementation detail: no toml++ type appears in this header.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,21 +53,38 @@
 
 namespace common {
 
-/// One parsed value: a scalar (number or bare word), a quoted string, or a list of values.
+/// One parsed TOML value, converted out of toml++'s tree.
 struct ConfigValue {
-  enum class Kind { kNumber, kWord, kString, kList };
-  Kind kind = Kind::kWord;
-  std::string text;                ///< Token text (kNumber, kWord) or unescaped string (kString).
-  std::vector<ConfigValue> items;  ///< Elements (kList).
+  enum class Kind { kInteger, kFloat, kBool, kString, kList, kTable, kDateTime };
+  Kind kind = Kind::kString;
+  std::int64_t integer = 0;        ///< kInteger.
+  double number = 0.0;             ///< kFloat (and kInteger, converted).
+  bool boolean = false;            ///< kBool.
+  std::string text;                ///< kString (unescaped), kDateTime (as written by toml++).
+  std::vector<ConfigValue> items;  ///< kList: elements; kTable: members (inline tables).
+  std::vector<std::string> keys;   ///< kTable: member names, parallel to items.
 
-  /// The value as it would be written in a file, e.g. `[1, 2]`, `"a b"`.
+  /// kInteger or kFloat.
+  bool is_number() const { return kind == Kind::kInteger || kind == Kind::kFloat; }
+  /// The value as TOML text, e.g. `[1, 2.5]`, `"a b"`, `1.0`, `true`.
   std::string ToText() const;
+  /// "an integer", "a float", "a boolean", "a string", "a list", "a table", "a date-time".
+  std::string TypeName() const;
 };
+
+/// TOML text of a double that toml++ (and Python's tomllib) read back as exactly the same
+/// value: the shortest round-trip digits (common::FormatDouble), with ".0" added when they
+/// would read as an integer ("1" -> "1.0", "1e-05" unchanged). Non-finite: "nan", "inf", "-inf".
+std::string FormatConfigNumber(double value);
+/// A TOML basic string: `"..."` with '"', '\\' and control characters escaped.
+std::string FormatConfigString(std::string_view text);
+
+class ConfigSectionBuilder;
 
 class ConfigSection {
  public:
   const std::string& name() const { return name_; }
-  /// Line of the section header [name].
+  /// Line of the section header [name] (of its first mention, for a table without one).
   int line() const { return line_; }
   /// The name of the file (or string) the section was read from.
   const std::string& source_name() const { return source_name_; }
@@ -67,20 +94,20 @@ class ConfigSection {
   /// The keys in file order. Does not mark them read.
   std::vector<std::string> Keys() const;
 
-  /// A finite number within `range`.
+  /// A finite number (TOML float or integer) within `range`.
   double GetDouble(const std::string& key, const Range& range = Range::Any()) const;
   std::optional<double> GetOptionalDouble(const std::string& key,
                                           const Range& range = Range::Any()) const;
-  /// An integer (no fraction, no exponent) in [min, max].
+  /// A TOML integer (no fraction, no exponent: 5, not 5.0) in [min, max].
   int GetInt(const std::string& key, int min, int max) const;
   std::optional<int> GetOptionalInt(const std::string& key, int min, int max) const;
   /// `true` or `false`.
   bool GetBool(const std::string& key) const;
   std::optional<bool> GetOptionalBool(const std::string& key) const;
-  /// A quoted string or a bare word (a number is accepted as its text).
+  /// A TOML string.
   std::string GetString(const std::string& key) const;
   std::optional<std::string> GetOptionalString(const std::string& key) const;
-  /// One of `allowed` (quoted or bare); the error lists them.
+  /// A string, one of `allowed`; the error lists them and suggests the closest.
   std::string GetEnum(const std::string& key, const std::vector<std::string>& allowed) const;
   std::optional<std::string> GetOptionalEnum(const std::string& key,
                                              const std::vector<std::string>& allowed) const;
@@ -92,7 +119,7 @@ class ConfigSection {
   std::vector<double> GetDoubleList(const std::string& key,
                                     std::optional<std::size_t> size = std::nullopt,
                                     const Range& range = Range::Any()) const;
-  /// A list of strings or bare words; of exactly `size` entries if given.
+  /// A list of strings; of exactly `size` entries if given.
   std::vector<std::string> GetStringList(const std::string& key,
                                          std::optional<std::size_t> size = std::nullopt) const;
   /// A list of rows, each a list of numbers: [[1, 2], [3, 4]] is 2x2. `rows`/`cols` of -1
@@ -110,6 +137,7 @@ class ConfigSection {
 
  private:
   friend class ConfigDocument;
+  friend class ConfigSectionBuilder;  // config_file.cc: toml++'s tree -> sections
   struct Entry {
     std::string key;
     ConfigValue value;
@@ -129,14 +157,16 @@ class ConfigSection {
   std::string base_dir_;
   int line_ = 0;
   std::vector<Entry> entries_;
+  bool listed_ = true;  // holds values or is empty; false: a table of sub-tables only
   mutable bool consumed_ = false;
   mutable std::vector<std::string> queried_keys_;  // for "did you mean" suggestions
 };
 
 class ConfigDocument {
  public:
-  /// Reads and parses a file. Throws InputError ("path:line: ...") on a syntax error or if the
-  /// file cannot be read.
+  /// Reads and parses a TOML file. Throws InputError ("path:line:col: ..." on a TOML syntax
+  /// error, "path:line: ..." on a non-finite number, a top-level key, an invalid key name or
+  /// an array of tables) or if the file cannot be read.
   static ConfigDocument ParseFile(const std::string& path);
   /// Parses text; `source_name` is used in messages and, like a path, as the base for
   /// ResolvePath().
@@ -147,12 +177,14 @@ class ConfigDocument {
   /// `relative` resolved against the folder of path(); absolute paths are returned unchanged.
   std::string ResolvePath(const std::string& relative) const;
 
+  /// True if the document has the table `name` (a parent table of sub-tables counts).
   bool HasSection(const std::string& name) const;
   /// The section; throws InputError naming the file and the section if it is missing.
   /// Marks the section read.
   const ConfigSection& Section(const std::string& name) const;
-  /// Section names in file order; with a prefix, only those starting with it (e.g.
-  /// "surface." gives "surface.fin", "surface.tailplane"). Does not mark them read.
+  /// Names of the sections that hold values (or are empty), in file order; with a prefix,
+  /// only those starting with it (e.g. "surface." gives "surface.fin", "surface.tailplane").
+  /// Does not mark them read.
   std::vector<std::string> SectionNames(std::string_view prefix = {}) const;
 
   /// Throws InputError listing every section that was never accessed and every key of an

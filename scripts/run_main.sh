@@ -12,7 +12,7 @@ build_dir="${SKDI_BUILD_DIR:-$repo_root/build}"
 out_dir="${1:-$repo_root/out}"
 mkdir -p "$out_dir"
 hfm="$build_dir/apps/hfm/hfm"
-aircraft="$repo_root/examples/aircraft/sea_king_mk50.cfg"
+aircraft="$repo_root/examples/aircraft/sea_king_mk50.toml"
 "$hfm" fly --aircraft "$aircraft" --speed-mps 10 --manoeuvre collective-pullup \
   --duration-s 6 --out "$out_dir/pullup"
 "$hfm" fly --aircraft "$aircraft" --trajectory lateral-reposition --autopilot lqr \

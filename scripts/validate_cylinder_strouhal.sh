@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Heavier validation, outside CI: vortex shedding behind a circular cylinder at Re = 100.
-# Runs hmb on examples/hmb/cylinder_re100.cfg (O-grid, dual time stepping, M = 0.2 with
+# Runs hmb on examples/hmb/cylinder_re100.toml (O-grid, dual time stepping, M = 0.2 with
 # low-Mach preconditioning), takes the lift coefficient C_L = cylinder_C_y from the loads CSV,
 # discards the transient (t < T_SKIP) and measures the shedding period from the upward zero
 # crossings of C_L (linear interpolation), St = D / (U T) = 1 / T_nd. Compares with
@@ -28,8 +28,8 @@ hmb="$build_dir/apps/hmb/hmb"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
 mkdir -p "$out"
-case_file="$out/cylinder_re100.cfg"
-sed -e "s|^directory = .*|directory = $out|" "$repo_root/examples/hmb/cylinder_re100.cfg" > "$case_file"
+case_file="$out/cylinder_re100.toml"
+sed -e "s|^directory = .*|directory = \"$out\"|" "$repo_root/examples/hmb/cylinder_re100.toml" > "$case_file"
 if [ -n "${STEPS:-}" ]; then sed -i "s|^steps = .*|steps = $STEPS|" "$case_file"; fi
 echo "validate_cylinder_strouhal: running hmb on $np ranks, output in $out"
 mpirun -np "$np" --oversubscribe "$hmb" "$case_file" | tee "$out/hmb.log"

@@ -30,7 +30,7 @@ struct AutopilotSettings {
   double control_authority{};  // [rad]
 };
 
-// The defaults are those of examples/autopilot/sea_king_lqr_pi.cfg.
+// The defaults are those of examples/autopilot/sea_king_lqr_pi.toml.
 AutopilotSettings DefaultSettings() {
   AutopilotSettings s;
   s.q_diagonal.resize(12);
@@ -129,7 +129,7 @@ void DeclareLqr(io::CommandSet& set) {
   c.AddPath("model", "linear-model file (JSON, format hfm-linear-model)").Required();
   c.AddPath("weights",
             "weights file with [lqr] q_diagonal and r_diagonal (see "
-            "examples/autopilot/sea_king_lqr_pi.cfg); default: the Sea King weights, for "
+            "examples/autopilot/sea_king_lqr_pi.toml); default: the Sea King weights, for "
             "models with 12 states and 4 controls");
 }
 

@@ -118,7 +118,7 @@ void DeclareFly(io::CommandSet& set) {
               "fly a trajectory with the autopilot instead of an open-loop input: "
               "lateral-reposition, descent, landing (seed Fig. 11) or a trajectory file");
   c.AddEnum("autopilot", "pilot model for --trajectory", {"lqr"}, "lqr");
-  c.AddPath("autopilot-config", "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.cfg)");
+  c.AddPath("autopilot-config", "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.toml)");
   c.AddString("schedule-speeds-mps", "gain-schedule trim speeds, comma-separated [m/s]", "10");
 }
 

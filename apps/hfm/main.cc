@@ -4,7 +4,7 @@
 //   hfm fly    --aircraft FILE --manoeuvre ...  fly a manoeuvre, CSV + PNG output
 //   hfm fly    --aircraft FILE --trajectory descent --autopilot lqr   autopilot flight
 //   hfm linearize --aircraft FILE --out m.json  linear model about a trim
-//   hfm lqr    --model m.json [--weights w.cfg] LQR gain for any linear model
+//   hfm lqr    --model m.json [--weights w.toml] LQR gain for any linear model
 // Exit codes: 0 success, 2 bad input (message names what and why), 3 trim not converged,
 // 1 any other failure.
 #include <cstdio>

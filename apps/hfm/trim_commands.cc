@@ -13,7 +13,7 @@
 namespace hfm::apps {
 
 void AddAircraftOptions(io::Command& c) {
-  c.AddPath("aircraft", "aircraft file (e.g. examples/aircraft/sea_king_mk50.cfg)").Required();
+  c.AddPath("aircraft", "aircraft file (e.g. examples/aircraft/sea_king_mk50.toml)").Required();
   c.AddDouble("altitude-m", "ISA altitude of the earth-frame origin [m]",
               common::Range::Closed(-500.0, 6000.0), 0.0);
   c.AddDouble("isa-offset-k", "ISA temperature deviation [K]", common::Range::Closed(-60.0, 60.0),

@@ -75,7 +75,7 @@ std::string LoadAverage() {
 }
 
 struct Options {
-  std::string aircraft = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+  std::string aircraft = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
   double duration = 2.0;      // simulated seconds per free-flight run
   double eval_seconds = 2.0;  // wall seconds spent on the evaluation-rate loop
   int print_derivatives = 0;

@@ -1,4 +1,4 @@
-# hmb: the MPI flow solver program (mpirun -np N hmb case.cfg) and its benchmark.
+# hmb: the MPI flow solver program (mpirun -np N hmb case.toml) and its benchmark.
 # The program links the hmb library, which brings libhfm's headers (hfm/core/hmb_nondim.h,
 # the one implementation of the seed's Table 2 non-dimensionalisation; hfm/io/config_file.h).
 if(TARGET hmb)

@@ -1,4 +1,4 @@
-// hmb as a coupling.v1 server (coupling_proto/README.md): `mpirun -np N hmb case.cfg` with a
+// hmb as a coupling.v1 server (coupling_proto/README.md): `mpirun -np N hmb case.toml` with a
 // [coupling] section answers a flight-mechanics client step by step instead of running
 // [time] steps of its own. Rank 0 holds the session; every command is broadcast to all ranks,
 // which run the flow solver together.

@@ -1,12 +1,12 @@
 // hmb: the MPI flow solver program.
 //
-//   mpirun -np N hmb case.cfg [--restart file.hmbr]
+//   mpirun -np N hmb case.toml [--restart file.hmbr]
 //
 // Exit codes: 0 success, 2 bad input (bad command line, case file, grid or restart file; the
 // message names the file, section, key, value and what was expected), 1 other failures (e.g.
 // a diverged solution). One progress line per step on stdout (rank 0).
 //
-// Case file (common/config_file.h format; unknown keys are errors with "did you mean").
+// Case file (TOML, common/config_file.h; unknown keys are errors with "did you mean").
 // Flow quantities are non-dimensional (suffix _nd; seed Table 2, common/hmb_nondim.h):
 // rho / rho_ref, u / V_ref, p / (rho_ref V_ref^2), x / L_ref, t / (L_ref / V_ref), with
 // rho_ref the free-stream density, L_ref = 1 grid unit and V_ref the velocity that `mach` and
@@ -92,7 +92,7 @@ using namespace hmb;
 
 namespace {
 
-constexpr const char* kUsage = "usage: mpirun -np N hmb case.cfg [--restart file.hmbr]";
+constexpr const char* kUsage = "usage: mpirun -np N hmb case.toml [--restart file.hmbr]";
 
 struct CommandLine {
   std::string case_path;

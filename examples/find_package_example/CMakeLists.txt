@@ -1,6 +1,6 @@
 # A standalone project built against an *installed* libhfm (tests/install builds and runs it):
 #   cmake -S examples/find_package_example -B build-example -DCMAKE_PREFIX_PATH=<hfm prefix>
-#   cmake --build build-example && build-example/hfm_example examples/aircraft/sea_king_mk50.cfg
+#   cmake --build build-example && build-example/hfm_example examples/aircraft/sea_king_mk50.toml
 # With -DHFM_EXAMPLE_CHECK_HEADERS=ON every installed header is also compiled on its own, so a
 # header that is missing from the install or not self-contained fails the build.
 cmake_minimum_required(VERSION 3.25)

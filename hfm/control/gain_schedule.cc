@@ -23,19 +23,12 @@ std::vector<std::string> Names(const VectorLayout& l) {
   return out;
 }
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
+// A TOML list of floats, each of which reads back exactly.
 template <typename V>
 std::string List(const V& v) {
   std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + common::FormatDouble(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    out += (i ? ", " : "") + common::FormatConfigNumber(v(i));
   return out + "]";
 }
 
@@ -166,26 +159,32 @@ GainSchedule ReadGainScheduleFile(const std::string& path) {
 }
 
 std::string FormatGainScheduleConfig(const GainSchedule& schedule) {
+  // TOML, written by hand to keep the points in speed order (a toml::table is sorted by key);
+  // every number is written so that it reads back exactly (FormatConfigNumber).
   std::ostringstream os;
   os << "# hfm gain schedule: nearest forward speed wins; du = -K (x - x_ref)\n"
-     << "[gain_schedule]\nformat = hfm-gain-schedule\nversion = 1\n";
+     << "[gain_schedule]\nformat = \"hfm-gain-schedule\"\nversion = 1\n";
   auto names = [&](const VectorLayout& l, bool units) {
     std::string out = "[";
-    for (int i = 0; i < l.size(); ++i) out += (i ? ", " : "") + Quote(units ? l[i].unit : l[i].name);
+    for (int i = 0; i < l.size(); ++i)
+      out += (i ? ", " : "") + common::FormatConfigString(units ? l[i].unit : l[i].name);
     return out + "]";
   };
   os << "states = " << names(schedule.states(), false) << "\n";
   os << "state_units = " << names(schedule.states(), true) << "\n";
   os << "controls = " << names(schedule.controls(), false) << "\n";
   os << "control_units = " << names(schedule.controls(), true) << "\n";
+  std::vector<std::string> labels;  // a table may appear only once
   int i = 0;
   for (const auto& p : schedule.points()) {
     std::string label = p.label;
-    bool ok = !label.empty();
+    bool ok = !label.empty() && !std::isdigit(static_cast<unsigned char>(label[0]));
     for (char c : label) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok) label = "p" + std::to_string(i);
+    if (!ok || std::find(labels.begin(), labels.end(), label) != labels.end())
+      label = "p" + std::to_string(i);
+    labels.push_back(label);
     os << "\n[point." << label << "]\n";
-    os << "forward_speed_m_per_s = " << common::FormatDouble(p.forward_speed) << "\n";
+    os << "forward_speed_m_per_s = " << common::FormatConfigNumber(p.forward_speed) << "\n";
     os << "trim_state = " << List(p.trim_state) << "\n";
     os << "trim_controls = " << List(p.trim_controls) << "\n";
     os << "K = [";

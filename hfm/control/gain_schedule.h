@@ -4,17 +4,18 @@
 // (x*, u*) and LQR gains K, one per forward speed; at each instant the point with the nearest
 // forward speed is used (no interpolation, as in the seed). Ties go to the lower speed.
 //
-// File format (the project's config format, common/config_file.h):
+// File format (TOML, read by common/config_file.h):
 //
 //   [gain_schedule]
-//   format = hfm-gain-schedule
+//   format = "hfm-gain-schedule"
 //   version = 1
-//   states = [u, v, w, p, q, r, x_e, y_e, z_e, phi, theta, psi]
-//   state_units = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", m, m, m, rad, rad, rad]
-//   controls = [theta_0, theta_1c, theta_1s, theta_0T]
-//   control_units = [rad, rad, rad, rad]
+//   states = ["u", "v", "w", "p", "q", "r", "x_e", "y_e", "z_e", "phi", "theta", "psi"]
+//   state_units = ["m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "m", "m", "m", "rad", ...]
+//   controls = ["theta_0", "theta_1c", "theta_1s", "theta_0T"]
+//   control_units = ["rad", "rad", "rad", "rad"]
 //
-//   [point.hover]                      # one section per trim point; label is free text
+//   [point.hover]                      # one table per trim point, in speed order; the label
+//                                      #   is letters, digits and '_'
 //   forward_speed_m_per_s = 0          # strictly increasing from point to point
 //   trim_state = [...]                 # n numbers, units of state_units
 //   trim_controls = [...]              # m numbers, units of control_units

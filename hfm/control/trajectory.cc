@@ -44,6 +44,12 @@ std::string Vec(const Eigen::Vector3d& v) {
          common::FormatDouble(v.z()) + "]";
 }
 
+// The same list as TOML floats ("1.0", not "1"): what FormatTrajectoryConfig writes.
+std::string TomlVec(const Eigen::Vector3d& v) {
+  return "[" + common::FormatConfigNumber(v.x()) + ", " + common::FormatConfigNumber(v.y()) +
+         ", " + common::FormatConfigNumber(v.z()) + "]";
+}
+
 }  // namespace
 
 Trajectory::Trajectory(std::vector<TrajectoryWaypoint> waypoints,
@@ -153,32 +159,31 @@ Trajectory ReadTrajectoryFile(const std::string& path) {
 }
 
 std::string FormatTrajectoryConfig(const Trajectory& trajectory) {
+  // TOML, written by hand to keep the waypoints in time order (a toml::table is sorted by
+  // key); every number is written so that it reads back exactly (FormatConfigNumber).
   std::ostringstream os;
   os << "# hfm trajectory: positions NED relative to a frame moving at reference_velocity_m_per_s"
         " (coincident with E at t = 0)\n";
-  os << "[trajectory]\nformat = hfm-trajectory\nversion = 1\n";
-  if (!trajectory.description().empty()) {
-    std::string d;
-    for (char c : trajectory.description()) {
-      if (c == '"' || c == '\\') d += '\\';
-      d += c;
-    }
-    os << "description = \"" << d << "\"\n";
-  }
-  os << "reference_velocity_m_per_s = " << Vec(trajectory.reference_velocity_E()) << "\n";
+  os << "[trajectory]\nformat = \"hfm-trajectory\"\nversion = 1\n";
+  if (!trajectory.description().empty())
+    os << "description = " << common::FormatConfigString(trajectory.description()) << "\n";
+  os << "reference_velocity_m_per_s = " << TomlVec(trajectory.reference_velocity_E()) << "\n";
+  std::vector<std::string> labels;  // a table may appear only once
   int i = 0;
   for (const auto& w : trajectory.waypoints()) {
     std::string label = w.label;
-    bool ok = !label.empty();
+    bool ok = !label.empty() && !std::isdigit(static_cast<unsigned char>(label[0]));
     for (char c : label) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok) label = "w" + std::to_string(i);
+    if (!ok || std::find(labels.begin(), labels.end(), label) != labels.end())
+      label = "w" + std::to_string(i);
+    labels.push_back(label);
     os << "\n[waypoint." << label << "]\n";
-    os << "time_s = " << common::FormatDouble(w.time) << "\n";
-    os << "position_m = " << Vec(w.p_rel) << "\n";
-    os << "heading_rad = " << common::FormatDouble(w.psi) << "\n";
-    os << "velocity_m_per_s = " << Vec(w.v_rel) << "\n";
-    os << "acceleration_m_per_s2 = " << Vec(w.a_rel) << "\n";
-    os << "heading_rate_rad_per_s = " << common::FormatDouble(w.psiDt) << "\n";
+    os << "time_s = " << common::FormatConfigNumber(w.time) << "\n";
+    os << "position_m = " << TomlVec(w.p_rel) << "\n";
+    os << "heading_rad = " << common::FormatConfigNumber(w.psi) << "\n";
+    os << "velocity_m_per_s = " << TomlVec(w.v_rel) << "\n";
+    os << "acceleration_m_per_s2 = " << TomlVec(w.a_rel) << "\n";
+    os << "heading_rate_rad_per_s = " << common::FormatConfigNumber(w.psiDt) << "\n";
     ++i;
   }
   return os.str();

@@ -12,16 +12,16 @@
 // and after the last waypoint p_rel continues at that waypoint's relative velocity (its
 // acceleration must then be zero for C2 there, which Validate() requires).
 //
-// File format (the project's config format, common/config_file.h; SI units in the key names):
+// File format (TOML, read by common/config_file.h; SI units in the key names):
 //
 //   [trajectory]
-//   format = hfm-trajectory            # required
+//   format = "hfm-trajectory"          # required
 //   version = 1                        # required
 //   description = "B-C lateral reposition"          # optional
 //   reference_velocity_m_per_s = [10, 0, 0]         # optional, default [0, 0, 0] (NED)
 //
-//   [waypoint.B]                       # one section per waypoint, in time order; the label
-//   time_s = 1.0                       #   after "waypoint." is free text
+//   [waypoint.B]                       # one table per waypoint, in time order; the label
+//   time_s = 1.0                       #   after "waypoint." is letters, digits and '_'
 //   position_m = [0, 0, -25]           # relative to the reference frame, NED
 //   heading_rad = 0                    # unwrapped (continuous) heading
 //   velocity_m_per_s = [0, 0, 0]       # optional, default zero (relative to the frame)

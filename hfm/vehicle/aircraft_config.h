@@ -3,7 +3,7 @@
 // converted here, once. Unknown, missing and out-of-range keys are errors naming the file,
 // the line, the key, the value and the expected range.
 //
-// File layout (see examples/aircraft/sea_king_mk50.cfg for a complete, commented example):
+// File layout (see examples/aircraft/sea_king_mk50.toml for a complete, commented example):
 //   [aircraft]        name, mass_kg, I_xx_kg_m2 .. I_zz_kg_m2, I_xy_kg_m2, I_xz_kg_m2, I_yz_kg_m2
 //   [rotor.main]      rotor keys (below)
 //   [rotor.tail]      rotor keys

@@ -20,7 +20,7 @@ using coupling::testing::ChildProcess;
 
 namespace {
 
-const std::string kAircraft = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kAircraft = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 
 std::string MakeDir(const std::string& name) {
   const std::string d = "/tmp/coupled_flight_test_" + std::to_string(::getpid()) + "_" + name;

@@ -30,16 +30,16 @@ constexpr double kVref = 20.0, kDtNd = 0.1, kYawRateNd = 0.3;
 
 std::string CaseText(const std::string& out_dir, bool coupled, int steps) {
   std::ostringstream s;
-  s << "[grid]\ngenerator = cylinder\nnum_cells = [16, 8, 1]\nfar_field_radius_nd = 6\n"
+  s << "[grid]\ngenerator = \"cylinder\"\nnum_cells = [16, 8, 1]\nfar_field_radius_nd = 6\n"
        "[flow]\nmach = 0.3\nreynolds = 40\nsutherland = false\nvelocity_nd = [0, 0, 0]\n"
-       "[numerics]\nflux = osher\ncfl = 10\ncfl_max = 200\ncfl_growth = 2\n"
-       "[time]\nmode = dual\ndt_nd = " << kDtNd << "\ninner_iterations = 4\ninner_tol = 1e-3\n";
+       "[numerics]\nflux = \"osher\"\ncfl = 10\ncfl_max = 200\ncfl_growth = 2\n"
+       "[time]\nmode = \"dual\"\ndt_nd = " << kDtNd << "\ninner_iterations = 4\ninner_tol = 1e-3\n";
   if (!coupled) s << "steps = " << steps << "\n";  // a coupled run: the client decides
-  s << "[reference]\nframe = generic\nlength_m = 1\nvelocity_m_per_s = " << kVref << "\ndensity_kg_per_m3 = 1.225\n"
-       "[output]\ndirectory = " << out_dir << "\nbasename = cyl\n";
+  s << "[reference]\nframe = \"generic\"\nlength_m = 1\nvelocity_m_per_s = " << kVref << "\ndensity_kg_per_m3 = 1.225\n"
+       "[output]\ndirectory = \"" << out_dir << "\"\nbasename = \"cyl\"\n";
   if (coupled) {
-    s << "[coupling]\nendpoint = tcp://127.0.0.1:*\naircraft_hash = cylinder-test\n"
-         "[coupling.component.body]\nwall_family = cylinder\n";
+    s << "[coupling]\nendpoint = \"tcp://127.0.0.1:*\"\naircraft_hash = \"cylinder-test\"\n"
+         "[coupling.component.body]\nwall_family = \"cylinder\"\n";
   } else {
     s << "[motion]\nvelocity_nd = [-1, 0, 0]\nrotation_rate_nd = [0, 0, " << kYawRateNd << "]\n"
       << "[loads.cylinder]\nmoment_centre_nd = [0, 0, 0]\n";
@@ -136,8 +136,8 @@ TEST_CASE("hmb serves the coupling protocol: its loads equal the standalone movi
           "[coupling][hmb][mpi]") {
   hfm::testing::TempDir dir("hmb_server");
   const int steps = 6;
-  const std::string standalone = WriteCase(dir.path, "standalone.cfg", CaseText((dir.path / "a").string(), false, steps));
-  const std::string coupled = WriteCase(dir.path, "coupled.cfg", CaseText((dir.path / "b").string(), true, 0));
+  const std::string standalone = WriteCase(dir.path, "standalone.toml", CaseText((dir.path / "a").string(), false, steps));
+  const std::string coupled = WriteCase(dir.path, "coupled.toml", CaseText((dir.path / "b").string(), true, 0));
   {
     ChildProcess run(MpiArgs(2, standalone));
     REQUIRE(run.Wait(120.0) == 0);
@@ -180,7 +180,7 @@ TEST_CASE("hmb serves the coupling protocol: its loads equal the standalone movi
 
 TEST_CASE("hmb under coupling: checkpoint, stop, restart continues exactly", "[coupling][hmb][mpi][restart]") {
   hfm::testing::TempDir dir("hmb_server_restart");
-  const std::string coupled = WriteCase(dir.path, "coupled.cfg", CaseText((dir.path / "out").string(), true, 0));
+  const std::string coupled = WriteCase(dir.path, "coupled.toml", CaseText((dir.path / "out").string(), true, 0));
   auto fly = [&](int from, int to, const char* checkpoint_at_end, const char* restart_from) {
     ChildProcess server(MpiArgs(2, coupled));
     ClientSession client(Client(server.WaitListening()));
@@ -207,7 +207,7 @@ TEST_CASE("hmb under coupling: checkpoint, stop, restart continues exactly", "[c
 
 TEST_CASE("hmb under coupling refuses a client with another aircraft", "[coupling][hmb][handshake]") {
   hfm::testing::TempDir dir("hmb_server_refuse");
-  const std::string coupled = WriteCase(dir.path, "coupled.cfg", CaseText((dir.path / "out").string(), true, 0));
+  const std::string coupled = WriteCase(dir.path, "coupled.toml", CaseText((dir.path / "out").string(), true, 0));
   ChildProcess server(MpiArgs(1, coupled));
   ClientConfig cfg = Client(server.WaitListening());
   cfg.agreement.aircraft_hash = "sea-king";

@@ -11,7 +11,7 @@ add_test(NAME "install: find_package(hfm) example builds and runs against the in
     -DCONFIG=$<CONFIG>
     -DWORK_DIR=${hfm_install_test_dir}
     -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/examples/find_package_example
-    -DAIRCRAFT=${PROJECT_SOURCE_DIR}/examples/aircraft/sea_king_mk50.cfg
+    -DAIRCRAFT=${PROJECT_SOURCE_DIR}/examples/aircraft/sea_king_mk50.toml
     -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -DEIGEN_DIR=${Eigen3_DIR}

@@ -16,7 +16,7 @@ using namespace hfm::control;
 
 namespace {
 
-const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 
 const hfm::vehicle::Helicopter& SeaKing() {
   static const hfm::vehicle::Helicopter h = hfm::vehicle::Helicopter::FromFile(kSeaKing);

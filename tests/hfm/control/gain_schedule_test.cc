@@ -58,7 +58,7 @@ TEST_CASE("Gain schedule file round-trips and bad files are rejected", "[gain_sc
   const MatrixXd Q = MatrixXd::Identity(2, 2), R = MatrixXd::Identity(1, 1);
   const GainSchedule gs = hfm::control::CalcGainSchedule({MakeModel(0), MakeModel(10)}, Q, R);
   const std::string text = hfm::control::FormatGainScheduleConfig(gs);
-  const GainSchedule back = hfm::control::ParseGainScheduleConfig(text, "gains.cfg");
+  const GainSchedule back = hfm::control::ParseGainScheduleConfig(text, "gains.toml");
   REQUIRE(back.points().size() == 2);
   for (size_t i = 0; i < 2; ++i) {
     CHECK(back.points()[i].K == gs.points()[i].K);  // exact: shortest round-trip formatting
@@ -66,33 +66,33 @@ TEST_CASE("Gain schedule file round-trips and bad files are rejected", "[gain_sc
   }
   CHECK(back.states()[1].unit == "m/s");
   const std::string head =
-      "[gain_schedule]\nformat = hfm-gain-schedule\nversion = 1\nstates = [x_e, u]\n"
-      "state_units = [m, \"m/s\"]\ncontrols = [theta_1s]\ncontrol_units = [rad]\n";
+      "[gain_schedule]\nformat = \"hfm-gain-schedule\"\nversion = 1\nstates = [\"x_e\", \"u\"]\n"
+      "state_units = [\"m\", \"m/s\"]\ncontrols = [\"theta_1s\"]\ncontrol_units = [\"rad\"]\n";
   const std::string p0 =
       "[point.hover]\nforward_speed_m_per_s = 0\ntrim_state = [0, 0]\ntrim_controls = [0]\n"
       "K = [[1, 2]]\n";
-  CHECK_NOTHROW(hfm::control::ParseGainScheduleConfig(head + p0, "g.cfg"));
+  CHECK_NOTHROW(hfm::control::ParseGainScheduleConfig(head + p0, "g.toml"));
   CHECK_THROWS_WITH(
       hfm::control::ParseGainScheduleConfig(
           head + "[point.a]\nforward_speed_m_per_s = 0\ntrim_state = [0, 0]\n"
                  "trim_controls = [0]\nK = [[1, 2, 3]]\n",
-          "g.cfg"),
-      Contains("g.cfg") && Contains("K"));
+          "g.toml"),
+      Contains("g.toml") && Contains("K"));
   CHECK_THROWS_WITH(
       hfm::control::ParseGainScheduleConfig(
           head + p0 + "[point.b]\nforward_speed_m_per_s = 0\ntrim_state = [0, 0]\n"
                       "trim_controls = [0]\nK = [[1, 2]]\n",
-          "g.cfg"),
+          "g.toml"),
       Contains("speeds must increase strictly"));
   CHECK_THROWS_WITH(
       hfm::control::ParseGainScheduleConfig(
           head + "[point.a]\nforward_speed_m_per_s = 0\ntrim_state = [0]\n"
                  "trim_controls = [0]\nK = [[1, 2]]\n",
-          "g.cfg"),
+          "g.toml"),
       Contains("trim_state"));
-  CHECK_THROWS_WITH(hfm::control::ParseGainScheduleConfig(head, "g.cfg"),
+  CHECK_THROWS_WITH(hfm::control::ParseGainScheduleConfig(head, "g.toml"),
                     Contains("needs at least one [point.<label>] section"));
-  CHECK_THROWS_WITH(hfm::control::ParseGainScheduleConfig(head + p0 + "gain = 3\n", "g.cfg"),
+  CHECK_THROWS_WITH(hfm::control::ParseGainScheduleConfig(head + p0 + "gain = 3\n", "g.toml"),
                     Contains("gain"));
   // The type and the builder.
   CHECK_THROWS_WITH(GainSchedule(gs.states(), gs.controls(), {}), Contains("at least one point"));

@@ -127,42 +127,42 @@ TEST_CASE("Landing A-B-C-D: approach decelerates to ship speed, C2 throughout", 
 TEST_CASE("Trajectory file round-trips and bad files are rejected by message", "[trajectory]") {
   const Trajectory traj = hfm::control::MakeLandingTrajectory({});
   const std::string text = hfm::control::FormatTrajectoryConfig(traj);
-  const Trajectory back = hfm::control::ParseTrajectoryConfig(text, "landing.cfg");
+  const Trajectory back = hfm::control::ParseTrajectoryConfig(text, "landing.toml");
   for (double t = -1; t < traj.end_time() + 1; t += 0.7) {
     CHECK((traj.Evaluate(t).p_E - back.Evaluate(t).p_E).norm() < 1e-12);
     CHECK(traj.Evaluate(t).psi == back.Evaluate(t).psi);
   }
   const std::string good_head =
-      "[trajectory]\nformat = hfm-trajectory\nversion = 1\n"
+      "[trajectory]\nformat = \"hfm-trajectory\"\nversion = 1\n"
       "[waypoint.A]\ntime_s = 0\nposition_m = [0, 0, -10]\nheading_rad = 0\n";
   CHECK_NOTHROW(hfm::control::ParseTrajectoryConfig(
-      good_head + "[waypoint.B]\ntime_s = 2\nposition_m = [0, 5, -10]\nheading_rad = 0\n", "t.cfg"));
+      good_head + "[waypoint.B]\ntime_s = 2\nposition_m = [0, 5, -10]\nheading_rad = 0\n", "t.toml"));
   CHECK_THROWS_WITH(
       hfm::control::ParseTrajectoryConfig(
           good_head + "[waypoint.B]\ntime_s = 0\nposition_m = [0, 5, -10]\nheading_rad = 0\n",
-          "t.cfg"),
-      Contains("t.cfg") && Contains("time_s") && Contains("times must increase strictly"));
+          "t.toml"),
+      Contains("t.toml") && Contains("time_s") && Contains("times must increase strictly"));
   CHECK_THROWS_WITH(hfm::control::ParseTrajectoryConfig(
-                        good_head + "[waypoint.B]\ntime_s = 2\nheading_rad = 0\n", "t.cfg"),
+                        good_head + "[waypoint.B]\ntime_s = 2\nheading_rad = 0\n", "t.toml"),
                     Contains("position_m"));
   CHECK_THROWS_WITH(
       hfm::control::ParseTrajectoryConfig(
           good_head + "[waypoint.B]\ntime_s = 2\nposition_m = [0, nan, -10]\nheading_rad = 0\n",
-          "t.cfg"),
+          "t.toml"),
       Contains("position_m"));
-  CHECK_THROWS_WITH(hfm::control::ParseTrajectoryConfig(good_head, "t.cfg"),
+  CHECK_THROWS_WITH(hfm::control::ParseTrajectoryConfig(good_head, "t.toml"),
                     Contains("needs at least two [waypoint.<label>] sections, found 1"));
   CHECK_THROWS_WITH(
       hfm::control::ParseTrajectoryConfig(
           good_head + "[waypoint.B]\ntime_s = 2\nposition_m = [0, 5, -10]\nheading_rad = 0\n"
                       "headng_rate_rad_per_s = 1\n",
-          "t.cfg"),
+          "t.toml"),
       Contains("headng_rate_rad_per_s"));
   CHECK_THROWS_WITH(
       hfm::control::ParseTrajectoryConfig(
-          "[trajectory]\nformat = hfm-trajectry\nversion = 1\n", "t.cfg"),
+          "[trajectory]\nformat = \"hfm-trajectry\"\nversion = 1\n", "t.toml"),
       Contains("format"));
-  CHECK_THROWS_AS(hfm::control::ReadTrajectoryFile("/nonexistent/traj.cfg"), common::InputError);
+  CHECK_THROWS_AS(hfm::control::ReadTrajectoryFile("/nonexistent/traj.toml"), common::InputError);
   // The type itself.
   TrajectoryWaypoint a, b;
   b.time = -1;

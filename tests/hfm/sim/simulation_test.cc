@@ -14,7 +14,7 @@ namespace {
 
 const vehicle::Helicopter& SeaKing() {
   static const vehicle::Helicopter h = vehicle::Helicopter::FromFile(
-      std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg");
+      std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml");
   return h;
 }
 

@@ -11,7 +11,7 @@
 namespace hfm::trim {
 namespace {
 
-const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 
 const vehicle::Helicopter& SeaKing() {
   static const vehicle::Helicopter h = vehicle::Helicopter::FromFile(kSeaKing);

@@ -16,7 +16,7 @@
 namespace hfm::vehicle {
 namespace {
 
-const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
@@ -70,37 +70,37 @@ TEST_CASE("the Sea King file holds the values of seed Table 3 exactly", "[vehicl
 TEST_CASE("aircraft file errors name the file, the key, the value and what was expected",
           "[vehicle]") {
   SECTION("unknown key (a typo), with the known keys listed") {
-    const auto path = WriteVariant("typo.cfg", [](std::string t) {
+    const auto path = WriteVariant("typo.toml", [](std::string t) {
       return Replace(t, "chord_m = 0.4633", "chord_m = 0.4633\ncord_m = 0.4633");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
-                      Catch::Contains("typo.cfg:30") && Catch::Contains("unknown key 'cord_m'") &&
+                      Catch::Contains("typo.toml:30") && Catch::Contains("unknown key 'cord_m'") &&
                           Catch::Contains("chord_m"));
   }
   SECTION("missing key") {
-    const auto path = WriteVariant("missing.cfg", [](std::string t) {
+    const auto path = WriteVariant("missing.toml", [](std::string t) {
       return Replace(t, "blade_mass_kg = 82.1", "");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
-                      Catch::Contains("missing.cfg") && Catch::Contains("blade_mass_kg"));
+                      Catch::Contains("missing.toml") && Catch::Contains("blade_mass_kg"));
   }
   SECTION("out-of-range value") {
-    const auto path = WriteVariant("range.cfg", [](std::string t) {
+    const auto path = WriteVariant("range.toml", [](std::string t) {
       return Replace(t, "radius_m = 9.4488", "radius_m = -9.4488");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
-                      Catch::Contains("range.cfg") && Catch::Contains("radius_m = -9.4488") &&
+                      Catch::Contains("range.toml") && Catch::Contains("radius_m = -9.4488") &&
                           Catch::Contains("(0, 50]"));
   }
   SECTION("an inertia tensor that no body can have") {
-    const auto path = WriteVariant("inertia.cfg", [](std::string t) {
+    const auto path = WriteVariant("inertia.toml", [](std::string t) {
       return Replace(t, "I_zz_kg_m2 = 53080.27", "I_zz_kg_m2 = 95000.0");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
                       Catch::Contains("[aircraft]") && Catch::Contains("not physical"));
   }
   SECTION("aerodynamic blade starting inside the hinge") {
-    const auto path = WriteVariant("cutout.cfg", [](std::string t) {
+    const auto path = WriteVariant("cutout.toml", [](std::string t) {
       return Replace(t, "root_cutout_r_over_R = 0.12", "root_cutout_r_over_R = 0.01");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
@@ -108,14 +108,54 @@ TEST_CASE("aircraft file errors name the file, the key, the value and what was e
                           Catch::Contains("outboard of the flap hinge"));
   }
   SECTION("a spin direction that does not exist") {
-    const auto path = WriteVariant("spin.cfg", [](std::string t) {
-      return Replace(t, "spin = ccw_about_thrust_axis  ", "spin = clockwise  ");
+    const auto path = WriteVariant("spin.toml", [](std::string t) {
+      return Replace(t, "spin = \"ccw_about_thrust_axis\"  ", "spin = \"clockwise\"  ");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
                       Catch::Contains("spin") && Catch::Contains("ccw_about_thrust_axis"));
   }
+  SECTION("a float where the file needs an integer") {
+    const auto path = WriteVariant("float.toml", [](std::string t) {
+      return Replace(t, "num_blades = 5  ", "num_blades = 5.0");
+    });
+    CHECK_THROWS_WITH(LoadAircraftConfig(path),
+                      Catch::Contains("float.toml:26: [rotor.main] num_blades = 5.0: expected an "
+                                      "integer in [1, ") &&
+                          Catch::Contains("(got a float)"));
+  }
+  SECTION("a string where the file needs a number") {
+    const auto path = WriteVariant("string.toml", [](std::string t) {
+      return Replace(t, "radius_m = 9.4488", "radius_m = \"9.4488\"");
+    });
+    CHECK_THROWS_WITH(LoadAircraftConfig(path),
+                      Catch::Contains("string.toml:28: [rotor.main] radius_m = \"9.4488\": "
+                                      "expected a number in (0, 50] (got a string)"));
+  }
+  SECTION("an unquoted word (the file is TOML: strings are quoted)") {
+    const auto path = WriteVariant("bare.toml", [](std::string t) {
+      return Replace(t, "spin = \"ccw_about_thrust_axis\"\n", "spin = ccw_about_thrust_axis\n");
+    });
+    CHECK_THROWS_WITH(LoadAircraftConfig(path),
+                      Catch::Contains("bare.toml:40:8: ") &&
+                          Catch::Contains("a string must be quoted: spin = \"ccw_about_thrust_axis\""));
+  }
+  SECTION("a key set twice") {
+    const auto path = WriteVariant("twice.toml", [](std::string t) {
+      return Replace(t, "radius_m = 9.4488", "radius_m = 9.4488\nradius_m = 9.5");
+    });
+    CHECK_THROWS_WITH(LoadAircraftConfig(path),
+                      Catch::Contains("twice.toml:29:") && Catch::Contains("'radius_m'") &&
+                          Catch::Contains("set only once"));
+  }
+  SECTION("nan is valid TOML but not a valid aircraft value") {
+    const auto path = WriteVariant("nan.toml", [](std::string t) {
+      return Replace(t, "chord_m = 0.4633", "chord_m = nan");
+    });
+    CHECK_THROWS_WITH(LoadAircraftConfig(path),
+                      Catch::Contains("nan.toml:29: [rotor.main] chord_m = nan: non-finite"));
+  }
   SECTION("a missing aerofoil file") {
-    const auto path = WriteVariant("aerofoil.cfg", [](std::string t) {
+    const auto path = WriteVariant("aerofoil.toml", [](std::string t) {
       return std::regex_replace(t, std::regex("naca0012\\.c81"), "naca9999.c81");
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path), Catch::Contains("naca9999.c81"));

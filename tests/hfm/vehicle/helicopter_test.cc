@@ -9,7 +9,7 @@
 namespace hfm::vehicle {
 namespace {
 
-const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 
 Eigen::VectorXd SomeState(const Helicopter& h) {
   Environment env;

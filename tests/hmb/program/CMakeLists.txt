@@ -16,7 +16,7 @@ set(_cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)
 function(hmb_program_restart_test name case np_a np_b steps split compare)
   add_test(NAME hmb.program.${name}
     COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DHMB=$<TARGET_FILE:hmb_app>
-            -DTEMPLATE=${_cases}/${case}.cfg.in -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
+            -DTEMPLATE=${_cases}/${case}.toml.in -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
             -DNP_A=${np_a} -DNP_B=${np_b} -DSTEPS=${steps} -DSPLIT=${split} -DCOMPARE=${compare}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_restart_test.cmake)
   set(np ${np_a})
@@ -41,7 +41,7 @@ hmb_program_restart_test(restart_dual_moving_np1_np2 restart_dual_moving 1 2 6 3
 add_test(NAME hmb.program.outputs
   COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DHMB=$<TARGET_FILE:hmb_app>
           -DCSV_CHECK=$<TARGET_FILE:hmb_csv_check> -DNP=2
-          -DTEMPLATE=${_cases}/restart_steady.cfg.in -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outputs
+          -DTEMPLATE=${_cases}/restart_steady.toml.in -DWORK=${CMAKE_CURRENT_BINARY_DIR}/outputs
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_outputs_test.cmake)
 set_tests_properties(hmb.program.outputs PROPERTIES ENVIRONMENT "${_hmb_prog_env}"
   PROCESSORS 2 TIMEOUT 120 LABELS "hmb;mpi;program")
@@ -64,25 +64,25 @@ function(hmb_program_bad_case name args text)
   set_tests_properties(hmb.program.bad_${name} PROPERTIES ENVIRONMENT "${_hmb_prog_env}"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 60 LABELS "hmb;mpi;program")
 endfunction()
-hmb_program_bad_case(unknown_key ${_cases}/bad_unknown_key.cfg "bad_unknown_key.cfg:11: [numerics] unknown key 'cfll'; did you mean 'cfl'?")
-hmb_program_bad_case(value ${_cases}/bad_value.cfg "bad_value.cfg:6: [flow] mach = -0.2")
-hmb_program_bad_case(missing_bc ${_cases}/bad_missing_bc.cfg
-  "bad_missing_bc.cfg:2: [grid] plot3d_file = ${CMAKE_CURRENT_SOURCE_DIR}/data/box4.xyz: invalid grid: hmb grid: block 0")
-hmb_program_bad_case(missing_bc_message ${_cases}/bad_missing_bc.cfg "without a boundary condition")
-hmb_program_bad_case(uncovered_face ${_cases}/bad_uncovered_face.cfg "face KMax")
-hmb_program_bad_case(negative_volume ${_cases}/bad_negative_volume.cfg "non-positive volume")
-hmb_program_bad_case(wall_family ${_cases}/bad_wall_family.cfg "[wall.lidd] the grid has no no-slip wall of family 'lidd'")
-hmb_program_bad_case(probe_outside ${_cases}/bad_probe.cfg "[probe.outside] position_nd = [2, 0.5, 0.01]")
-hmb_program_bad_case(motion_mode ${_cases}/bad_motion_mode.cfg "[motion] grid motion (ALE) needs [time] mode = dual")
-hmb_program_bad_case(motion_si ${_cases}/bad_motion_si.cfg "[motion] velocity_m_per_s = [1, 0, 0]: a dimensional value needs a [reference]")
-hmb_program_bad_case(coupling_steps ${_cases}/bad_coupling_steps.cfg "bad_coupling_steps.cfg:14: [time] steps = 10: with a [coupling] section the coupling client decides")
-hmb_program_bad_case(coupling_family ${_cases}/bad_coupling_family.cfg "[coupling.component.fuselage] wall_family = fuselage: the grid has no no-slip wall of family 'fuselage'")
-hmb_program_bad_case(coupling_reference ${_cases}/bad_coupling_reference.cfg "[coupling] a coupled run needs a [reference] section")
+hmb_program_bad_case(unknown_key ${_cases}/bad_unknown_key.toml "bad_unknown_key.toml:11: [numerics] unknown key 'cfll'; did you mean 'cfl'?")
+hmb_program_bad_case(value ${_cases}/bad_value.toml "bad_value.toml:6: [flow] mach = -0.2")
+hmb_program_bad_case(missing_bc ${_cases}/bad_missing_bc.toml
+  "bad_missing_bc.toml:2: [grid] plot3d_file = ${CMAKE_CURRENT_SOURCE_DIR}/data/box4.xyz: invalid grid: hmb grid: block 0")
+hmb_program_bad_case(missing_bc_message ${_cases}/bad_missing_bc.toml "without a boundary condition")
+hmb_program_bad_case(uncovered_face ${_cases}/bad_uncovered_face.toml "face KMax")
+hmb_program_bad_case(negative_volume ${_cases}/bad_negative_volume.toml "non-positive volume")
+hmb_program_bad_case(wall_family ${_cases}/bad_wall_family.toml "[wall.lidd] the grid has no no-slip wall of family 'lidd'")
+hmb_program_bad_case(probe_outside ${_cases}/bad_probe.toml "[probe.outside] position_nd = [2, 0.5, 0.01]")
+hmb_program_bad_case(motion_mode ${_cases}/bad_motion_mode.toml "[motion] grid motion (ALE) needs [time] mode = dual")
+hmb_program_bad_case(motion_si ${_cases}/bad_motion_si.toml "[motion] velocity_m_per_s = [1, 0, 0]: a dimensional value needs a [reference]")
+hmb_program_bad_case(coupling_steps ${_cases}/bad_coupling_steps.toml "bad_coupling_steps.toml:14: [time] steps = 10: with a [coupling] section the coupling client decides")
+hmb_program_bad_case(coupling_family ${_cases}/bad_coupling_family.toml "[coupling.component.fuselage] wall_family = fuselage: the grid has no no-slip wall of family 'fuselage'")
+hmb_program_bad_case(coupling_reference ${_cases}/bad_coupling_reference.toml "[coupling] a coupled run needs a [reference] section")
 hmb_program_bad_case(no_case "--restart" "--restart: expected a file name")
-hmb_program_bad_case(missing_restart "${_cases}/plot3d_ok.cfg|--restart|nonexistent.hmbr" "nonexistent.hmbr")
+hmb_program_bad_case(missing_restart "${_cases}/plot3d_ok.toml|--restart|nonexistent.hmbr" "nonexistent.hmbr")
 # ... and the same Plot3D grid with its connectivity file runs.
 add_test(NAME hmb.program.plot3d_case
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 --oversubscribe $<TARGET_FILE:hmb_app>
-          ${_cases}/plot3d_ok.cfg)
+          ${_cases}/plot3d_ok.toml)
 set_tests_properties(hmb.program.plot3d_case PROPERTIES ENVIRONMENT "${_hmb_prog_env}"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 60 LABELS "hmb;mpi;program")

@@ -8,8 +8,8 @@ set(ENV{OMPI_ALLOW_RUN_AS_ROOT} 1)
 set(ENV{OMPI_ALLOW_RUN_AS_ROOT_CONFIRM} 1)
 foreach(v fixed moving)
   set(OUT_DIR ${WORK}/${v})
-  configure_file(${SRC}/galilean_${v}.cfg.in ${WORK}/${v}.cfg @ONLY)
-  execute_process(COMMAND ${MPIEXEC} -np 1 --oversubscribe ${HMB} ${WORK}/${v}.cfg
+  configure_file(${SRC}/galilean_${v}.toml.in ${WORK}/${v}.toml @ONLY)
+  execute_process(COMMAND ${MPIEXEC} -np 1 --oversubscribe ${HMB} ${WORK}/${v}.toml
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${v}:\n${out}")
   if(NOT rc EQUAL 0)

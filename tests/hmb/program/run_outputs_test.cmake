@@ -10,8 +10,8 @@ set(ENV{OMPI_MCA_rmaps_base_oversubscribe} 1)
 set(OUT_DIR ${WORK}/out)
 set(STEPS 3)
 set(WRITE_EVERY 0)
-configure_file(${TEMPLATE} ${WORK}/case.cfg @ONLY)
-execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${HMB} ${WORK}/case.cfg
+configure_file(${TEMPLATE} ${WORK}/case.toml @ONLY)
+execute_process(COMMAND ${MPIEXEC} -np ${NP} --oversubscribe ${HMB} ${WORK}/case.toml
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "${out}")
 if(NOT rc EQUAL 0)
