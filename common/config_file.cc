@@ -142,7 +142,8 @@ InputError ParseError(const toml::parse_error& e, std::string_view text,
   }
   // "key = word # comment" where the word is not a TOML value: suggest quoting it. The regex
   // only picks the line apart for the message; toml++ judges what is valid.
-  static const std::regex kKeyWord(R"(^\s*([A-Za-z0-9_-]+)\s*=\s*([A-Za-z_./~][^#"']*?)\s*(#.*)?$)");
+  static const std::regex kKeyWord(
+      R"(^\s*([A-Za-z0-9_-]+)\s*=\s*([A-Za-z_./~][^#"']*?)\s*(#.*)?$)");
   const std::string line = LineAt(text, where.line);
   std::smatch m;
   if (std::regex_match(line, m, kKeyWord) && !IsTomlValue(m[2].str())) {
@@ -513,7 +514,8 @@ class ConfigSectionBuilder {
         continue;
       }
       CheckNotArrayOfTables(key, *node);
-      Fail(k->source(), "key '" + key + "' is outside any section; add a [section] header above it");
+      Fail(k->source(),
+           "key '" + key + "' is outside any section; add a [section] header above it");
     }
   }
 

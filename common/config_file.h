@@ -33,7 +33,7 @@
 // every other message starts with "file:line: " and names the section, the key, the value (as
 // TOML text) and what was expected, e.g.
 //   sea_king.toml:12: [rotor.main] radius_m = -3: expected a number in (0, 50]
-//   sea_king.toml:14: [rotor.main] spin = 1: expected one of 'cw_about_thrust_axis' or ... (got an integer)
+//   sea_king.toml:14: [rotor.main] spin = 1: expected one of 'cw' or 'ccw' (got an integer)
 // The getters are const: the record of what has been read is bookkeeping, not content.
 // toml++ is an implementation detail: no toml++ type appears in this header.
 #pragma once

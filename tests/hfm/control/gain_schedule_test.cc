@@ -2,6 +2,8 @@
 // files by message.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "hfm/control/gain_schedule.h"
 #include "hfm/control/lqr.h"
 
@@ -102,4 +104,40 @@ TEST_CASE("Gain schedule file round-trips and bad files are rejected", "[gain_sc
   const LinearModel no_speed(bad.states(), bad.controls(), bad.A(), bad.B(), trim);
   CHECK_THROWS_WITH(hfm::control::CalcGainSchedule({no_speed}, Q, R),
                     Contains("no flight condition 'forward_speed'"));
+}
+
+TEST_CASE("Gain schedule file: TOML floats, odd labels and units read back exactly",
+          "[gain_schedule]") {
+  VectorLayout s, c;
+  s.Add("x_e", "m");
+  s.Add("u", "m/s \"quoted\"");
+  c.Add("theta_1s", "rad");
+  auto point = [](std::string label, double V, double k0, double k1) {
+    hfm::control::GainSchedulePoint p;
+    p.label = std::move(label);
+    p.forward_speed = V;
+    p.trim_state = Eigen::Vector2d(1.0, 1e-5);
+    p.trim_controls = Eigen::VectorXd::Constant(1, -0.0);
+    p.K = MatrixXd(1, 2);
+    p.K << k0, k1;
+    return p;
+  };
+  // "1" and "1e-05" as TOML; labels that are not TOML keys, twice the same label.
+  const GainSchedule gs(s, c, {point("V0", 0.0, 1.0, 1e-5), point("10 m/s", 1e-5, 1.0 / 3.0, 2.0),
+                               point("9lives", 1.0, 1.2345678901234568e20, -2.5e-300),
+                               point("V0", 20.0, 5.0, 6.0)});
+  const std::string text = hfm::control::FormatGainScheduleConfig(gs);
+  CHECK_THAT(text, Contains("forward_speed_m_per_s = 1e-05\n") &&
+                       Contains("forward_speed_m_per_s = 1.0\n") &&
+                       Contains("trim_state = [1.0, 1e-05]\n") && Contains("[point.p1]") &&
+                       Contains("[point.p2]") && Contains("[point.p3]"));
+  const GainSchedule back = hfm::control::ParseGainScheduleConfig(text, "odd.toml");
+  REQUIRE(back.points().size() == 4);
+  CHECK(back.states()[1].unit == "m/s \"quoted\"");
+  for (size_t i = 0; i < 4; ++i) {
+    CHECK(back.points()[i].forward_speed == gs.points()[i].forward_speed);
+    CHECK(back.points()[i].trim_state == gs.points()[i].trim_state);
+    CHECK(std::signbit(back.points()[i].trim_controls(0)));  // -0.0 stays -0.0
+    CHECK(back.points()[i].K == gs.points()[i].K);
+  }
 }

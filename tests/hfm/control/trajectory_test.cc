@@ -128,6 +128,21 @@ TEST_CASE("Trajectory file round-trips and bad files are rejected by message", "
   const Trajectory traj = hfm::control::MakeLandingTrajectory({});
   const std::string text = hfm::control::FormatTrajectoryConfig(traj);
   const Trajectory back = hfm::control::ParseTrajectoryConfig(text, "landing.toml");
+  // Exactly the same waypoints (every number written so that TOML reads it back exactly).
+  REQUIRE(back.waypoints().size() == traj.waypoints().size());
+  for (size_t i = 0; i < traj.waypoints().size(); ++i) {
+    const auto& w = traj.waypoints()[i];
+    const auto& v = back.waypoints()[i];
+    CHECK(v.label == w.label);
+    CHECK(v.time == w.time);
+    CHECK(v.p_rel == w.p_rel);
+    CHECK(v.psi == w.psi);
+    CHECK(v.v_rel == w.v_rel);
+    CHECK(v.a_rel == w.a_rel);
+    CHECK(v.psiDt == w.psiDt);
+  }
+  CHECK(back.reference_velocity_E() == traj.reference_velocity_E());
+  CHECK(back.description() == traj.description());
   for (double t = -1; t < traj.end_time() + 1; t += 0.7) {
     CHECK((traj.Evaluate(t).p_E - back.Evaluate(t).p_E).norm() < 1e-12);
     CHECK(traj.Evaluate(t).psi == back.Evaluate(t).psi);

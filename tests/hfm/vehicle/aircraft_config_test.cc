@@ -137,7 +137,8 @@ TEST_CASE("aircraft file errors name the file, the key, the value and what was e
     });
     CHECK_THROWS_WITH(LoadAircraftConfig(path),
                       Catch::Contains("bare.toml:40:8: ") &&
-                          Catch::Contains("a string must be quoted: spin = \"ccw_about_thrust_axis\""));
+                          Catch::Contains(
+                              "a string must be quoted: spin = \"ccw_about_thrust_axis\""));
   }
   SECTION("a key set twice") {
     const auto path = WriteVariant("twice.toml", [](std::string t) {
