@@ -7,6 +7,7 @@ add_library(common STATIC
   csv_writer.cc
   file_io.cc
   plot.cc
+  process.cc
   text.cc)
 add_library(common::common ALIAS common)
 target_link_libraries(common PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:skdi_warnings>)

@@ -1,9 +1,6 @@
 #include "common/plot.h"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,12 +8,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
+#include "common/error.h"
 #include "common/file_io.h"
+#include "common/process.h"
 #include "common/text.h"
-
-extern char** environ;
 
 namespace common {
 
@@ -170,36 +168,33 @@ void RenderPng(const Figure& figure, const std::string& png_path, const std::str
                              "(apt-get install gnuplot-nox)");
   std::error_code ec;
   fs::remove(png, ec);  // so that a stale PNG cannot pass for a new one
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::string arg0 = gnuplot, arg1 = script.string();
-  char* argv[] = {arg0.data(), arg1.data(), nullptr};
-  pid_t pid = 0;
-  const int spawn_error = ::posix_spawnp(&pid, gnuplot.c_str(), &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawn_error != 0)
-    throw std::runtime_error("RenderPng: cannot run '" + gnuplot + "': " +
-                             std::strerror(spawn_error) +
+  ProcessOptions run;
+  run.argv = {gnuplot, script.string()};
+  run.stdin_null = true;
+  run.stdout_to = ProcessOutput::kFile;
+  run.stdout_file = log.string();
+  run.stderr_to = ProcessOutput::kStdout;
+  std::optional<int> status;
+  try {
+    Process process(run);
+    status = process.Wait(600.0);
+    if (!status) {
+      process.Kill();
+      throw std::runtime_error("RenderPng: gnuplot did not finish script '" + script.string() +
+                               "' within 600 s; killed");
+    }
+  } catch (const InputError& e) {
+    throw std::runtime_error("RenderPng: " + std::string(e.what()) +
                              "; install the Debian package gnuplot-nox");
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR)
-      throw std::runtime_error("RenderPng: waitpid for gnuplot failed: " +
-                               std::string(std::strerror(errno)));
   }
   std::string messages;
   try {
     messages = ReadTextFile(log.string());
   } catch (const std::exception&) {
   }
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (!ok) {
-    const std::string how = WIFEXITED(status)
-                                ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                : "killed by signal " + std::to_string(WTERMSIG(status));
+  if (*status != 0) {
+    const std::string how = *status < 128 ? "exit status " + std::to_string(*status)
+                                          : "killed by signal " + std::to_string(*status - 128);
     if (messages.size() > 2000) messages = "..." + messages.substr(messages.size() - 2000);
     throw std::runtime_error("RenderPng: gnuplot failed (" + how + ") on script '" +
                              script.string() + "' (messages in '" + log.string() + "'):\n" +

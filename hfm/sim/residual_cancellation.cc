@@ -16,22 +16,19 @@ HeldStart HoldAndMeasureResidual(const vehicle::Helicopter& helicopter,
   if (revolutions < 1)
     throw std::invalid_argument("HoldAndMeasureResidual: revolutions must be >= 1, got " +
                                 std::to_string(revolutions));
-  const double dt = CalcTimeStep(helicopter, config.azimuth_step);
   const int steps_per_rev = config.azimuth_step.steps_per_revolution();
-  StateIntegrator integrator(helicopter, env, config.method);
-  IntegratorMemory memory;
+  Stepper stepper(helicopter, env, config);
+  SimulationState state = stepper.Start(x0, first_step);
   vehicle::Evaluation ev;
   HeldStart out;
-  out.state = x0;
   const Eigen::Vector3d p0 = x0.segment<3>(dynamics::kXe);
   const int total = revolutions * steps_per_rev;
   for (int n = 0; n < total; ++n) {
-    const std::int64_t step = first_step + n;
-    const loads::AircraftLoads l = loads.CalcLoads({step, step * dt, dt, &out.state, &u});
-    integrator.Step(dt, u, &out.state, &memory, &ev, &l, vehicle::BodyMotion::kHeld);
-    out.state.segment<3>(dynamics::kXe) = p0;  // frozen in space
+    stepper.Advance(&state, u, &loads, &ev, vehicle::BodyMotion::kHeld);
+    state.x.segment<3>(dynamics::kXe) = p0;  // frozen in space
     if (n >= total - steps_per_rev) out.residual += ev.residual;
   }
+  out.state = state.x;
   out.residual /= steps_per_rev;
   out.num_steps = total;
   return out;

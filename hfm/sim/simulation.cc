@@ -8,41 +8,64 @@
 
 namespace hfm::sim {
 
+Stepper::Stepper(const vehicle::Helicopter& helicopter, const vehicle::Environment& env,
+                 const SimulationConfig& config)
+    : config_(config),
+      dt_(CalcTimeStep(helicopter, config.azimuth_step)),
+      integrator_(helicopter, env, config.method) {}
+
+std::int64_t Stepper::CalcNumSteps() const {
+  if (!(config_.duration >= 0.0))
+    throw std::invalid_argument("Simulate: duration must be >= 0 s");
+  return static_cast<std::int64_t>(std::llround(config_.duration / dt_));
+}
+
+SimulationState Stepper::Start(const Eigen::VectorXd& x0, std::int64_t first_step) const {
+  SimulationState state;
+  state.x = x0;
+  state.step = first_step;
+  state.t = first_step * dt_;
+  return state;
+}
+
+void Stepper::Advance(SimulationState* state, const Eigen::VectorXd& u, loads::LoadsSource* loads,
+                      vehicle::Evaluation* eval_at_start, vehicle::BodyMotion motion) {
+  const loads::AircraftLoads* override_loads = nullptr;
+  if (loads) {
+    external_ = loads->CalcLoads({state->step, state->t, dt_, &state->x, &u});
+    override_loads = &external_;
+  }
+  integrator_.Step(dt_, u, &state->x, &state->memory, eval_at_start, override_loads, motion);
+  ++state->step;
+  state->t = state->step * dt_;
+}
+
 SimulationResult Simulate(const vehicle::Helicopter& helicopter, const vehicle::Environment& env,
                           const Eigen::VectorXd& x0, const ControlLaw& control,
                           const SimulationConfig& config, const Observer& observer,
                           loads::LoadsSource* loads, const ProgressCallback& progress) {
-  if (!(config.duration >= 0.0))
-    throw std::invalid_argument("Simulate: duration must be >= 0 s");
-  const double dt = CalcTimeStep(helicopter, config.azimuth_step);
-  const auto num_steps = static_cast<std::int64_t>(std::llround(config.duration / dt));
+  Stepper stepper(helicopter, env, config);
+  const std::int64_t num_steps = stepper.CalcNumSteps();
   const int steps_per_rev = config.azimuth_step.steps_per_revolution();
-  StateIntegrator integrator(helicopter, env, config.method);
-  IntegratorMemory memory;
-  Eigen::VectorXd x = x0;
+  SimulationState state = stepper.Start(x0);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(vehicle::kNumControls);
   vehicle::Evaluation ev;
-  loads::AircraftLoads external;
   Eigen::VectorXd x_start;
-  for (std::int64_t n = 0; n < num_steps; ++n) {
-    const double t = n * dt;
-    control(t, x, &u);
-    const loads::AircraftLoads* override_loads = nullptr;
-    if (loads) {
-      external = loads->CalcLoads({n, t, dt, &x, &u});
-      override_loads = &external;
-    }
-    if (observer) x_start = x;
-    integrator.Step(dt, u, &x, &memory, &ev, override_loads);
+  while (!IsFinished(state, num_steps)) {
+    const std::int64_t n = state.step;
+    const double t = state.t;
+    control(t, state.x, &u);
+    if (observer) x_start = state.x;
+    stepper.Advance(&state, u, loads, &ev);
     if (observer) observer(n, t, x_start, u, ev);
     if (progress && steps_per_rev > 0 && n % steps_per_rev == 0)
       progress(static_cast<double>(n) / static_cast<double>(std::max<std::int64_t>(num_steps, 1)));
   }
   SimulationResult r;
-  r.final_state = x;
+  r.final_state = state.x;
   r.num_steps = num_steps;
-  r.final_time = num_steps * dt;
-  r.dt = dt;
+  r.final_time = num_steps * stepper.dt();
+  r.dt = stepper.dt();
   return r;
 }
 

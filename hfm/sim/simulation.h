@@ -29,6 +29,58 @@ using Observer = std::function<void(std::int64_t step, double t, const Eigen::Ve
 /// Progress in [0, 1], called about once per simulated revolution.
 using ProgressCallback = std::function<void(double fraction)>;
 
+/// The caller-owned state of a run: everything that must be saved to continue it bitwise
+/// (a checkpoint holds x, memory and step; t follows from step).
+struct SimulationState {
+  Eigen::VectorXd x;        ///< Helicopter state (Helicopter::state_layout()).
+  IntegratorMemory memory;  ///< Integrator history (AB2).
+  std::int64_t step{};      ///< Index of the next step; it runs from t to t + dt.
+  double t{};               ///< step * dt [s].
+};
+
+/// Fixed-step stepping of a simulation, the one loop of Simulate, coupled_run and the held
+/// start (HoldAndMeasureResidual): immutable set-up (model, environment, step, method) and
+/// scratch space; the state lives in the caller's SimulationState.
+///
+///   Stepper stepper(helicopter, env, config);
+///   SimulationState state = stepper.Start(x0);
+///   while (!IsFinished(state, end_step)) stepper.Advance(&state, u, &loads);
+class Stepper final {
+ public:
+  Stepper(const vehicle::Helicopter& helicopter, const vehicle::Environment& env,
+          const SimulationConfig& config);
+
+  double dt() const { return dt_; }  ///< [s]
+  const SimulationConfig& config() const { return config_; }
+  /// Steps of config().duration: round(duration / dt). Throws std::invalid_argument if the
+  /// duration is negative or NaN.
+  std::int64_t CalcNumSteps() const;
+
+  /// The state at step `first_step` (t = first_step dt) with x = x0 and an empty integrator
+  /// memory (a fresh start; a restart fills a SimulationState from its checkpoint instead).
+  SimulationState Start(const Eigen::VectorXd& x0, std::int64_t first_step = 0) const;
+
+  /// Takes step state->step: t -> t + dt under the controls u (held over the step). With
+  /// `loads`, the aerodynamic loads come from it, requested once for
+  /// {step, t, dt, &x, &u} at the start of the step and held over it; without, from the
+  /// model. eval_at_start (optional) receives the evaluation at the start of the step.
+  /// BodyMotion::kHeld freezes velocity and attitude (the position is the caller's).
+  void Advance(SimulationState* state, const Eigen::VectorXd& u,
+               loads::LoadsSource* loads = nullptr, vehicle::Evaluation* eval_at_start = nullptr,
+               vehicle::BodyMotion motion = vehicle::BodyMotion::kFree);
+
+ private:
+  SimulationConfig config_;
+  double dt_;
+  StateIntegrator integrator_;
+  loads::AircraftLoads external_;
+};
+
+/// The stop check: true once state.step has reached end_step.
+inline bool IsFinished(const SimulationState& state, std::int64_t end_step) {
+  return state.step >= end_step;
+}
+
 struct SimulationResult {
   Eigen::VectorXd final_state;
   std::int64_t num_steps{};
@@ -36,8 +88,9 @@ struct SimulationResult {
   double dt{};
 };
 
-/// Flies from x0 at t = 0 for config.duration. If loads is given, the aerodynamic loads on the
-/// rigid body come from it (requested at the start of each step, held over the step).
+/// Flies from x0 at t = 0 for config.duration (Stepper::CalcNumSteps() steps, with the Stepper
+/// loop). If loads is given, the aerodynamic loads on the rigid body come from it (requested
+/// at the start of each step, held over the step).
 SimulationResult Simulate(const vehicle::Helicopter& helicopter, const vehicle::Environment& env,
                           const Eigen::VectorXd& x0, const ControlLaw& control,
                           const SimulationConfig& config, const Observer& observer = {},
