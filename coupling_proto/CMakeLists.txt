@@ -45,4 +45,14 @@ endif()
 
 # Benchmark (prints figures; not a test).
 add_executable(coupling_bench bench/coupling_bench.cc)
-target_link_libraries(coupling_bench PRIVATE coupling skdi_warnings)
+target_link_libraries(coupling_bench PRIVATE coupling app_cli skdi_warnings)
+
+# hmb_coupling: the hmb CFD solver as a coupling.v1 server (hmb_server/coupling_server.h,
+# namespace hmb_server): the client's aircraft state moves the grid, each step returns the
+# wall loads. Links hmb and coupling; the hmb program links it when both are built.
+if(TARGET hmb)
+  add_library(hmb_coupling STATIC hmb_server/coupling_server.cc)
+  add_library(coupling::hmb_coupling ALIAS hmb_coupling)
+  target_include_directories(hmb_coupling PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+  target_link_libraries(hmb_coupling PUBLIC hmb coupling PRIVATE skdi_warnings)
+endif()

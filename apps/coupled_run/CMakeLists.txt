@@ -4,7 +4,7 @@
 # folder (apps are globbed alphabetically); generator expressions resolve it at generate time.
 if(TARGET coupling)
   add_executable(coupled_run main.cc)
-  target_link_libraries(coupled_run PRIVATE coupling hfm skdi_warnings)
+  target_link_libraries(coupled_run PRIVATE coupling hfm app_cli skdi_warnings)
   target_compile_definitions(coupled_run PRIVATE
     HFM_LOADS_SERVER_PATH="$<TARGET_FILE:hfm_loads_server>")
   add_dependencies(coupled_run hfm_loads_server)

@@ -2,45 +2,43 @@
 // process over the coupling bridge (or --standalone, from the in-process model), writing the
 // trajectory as CSV (one complete, flushed row per step, so a run that fails leaves a readable
 // file). Starts the server itself (hfm_loads_server by default, --np N runs it under mpirun),
-// waits for its "LISTENING" line, and shuts it down on success, error or Ctrl-C.
+// waits for its "LISTENING" line, and shuts it down on success, error or Ctrl-C. The steps are
+// hfm::sim::Stepper's (the loop of hfm::sim::Simulate); the server is a common::Process.
 //
-// Usage: coupled_run --aircraft FILE --out DIR [--steps N] [--speed-mps 10] [--standalone]
+// Usage: coupled_run --aircraft FILE --out DIR [--steps N] [--speed-m-per-s 10] [--standalone]
 //          [--server PATH] [--np N] [--endpoint E] [--checkpoint-tag T] [--restart-from T]
 //          [--step-deadline-s 60] [--heartbeat-timeout-s 5] [--hold-revolutions N]
+//          [--azimuth-step-deg 1]   (--help for the details)
 // --hold-revolutions N: hold the body for N revolutions first, then cancel the residual loads
 // (seed Section 3.3); the manoeuvre's step indices continue after the hold.
-// Exit codes: 0 done, 1 error (coupling or model), 2 usage, 130 interrupted (SIGINT/SIGTERM).
-#include <fcntl.h>
-#include <poll.h>
+// Exit codes (common/exit_codes.h): 0 done, 1 error (model, server exit status), 2 bad input
+// (command line, aircraft file, checkpoint), 4 the server refused (handshake, restart),
+// 5 the server was lost (died, hung, disconnected), 130 interrupted (SIGINT/SIGTERM).
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
-#include <iostream>
-#include <map>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "apps/cli/cli.h"
+#include "common/file_io.h"
+#include "common/process.h"
+#include "common/text.h"
+#include "common/units.h"
+#include "coupling/error.h"
 #include "coupling/remote_loads_source.h"
 #include "hfm/core/frames.h"
-#include "common/units.h"
-#include "hfm/sim/integrator.h"
 #include "hfm/sim/residual_cancellation.h"
 #include "hfm/sim/simulation.h"
 #include "hfm/trim/trimmer.h"
 #include "hfm/vehicle/helicopter.h"
-
-extern char** environ;
 
 namespace {
 
@@ -52,80 +50,61 @@ class Interrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The server child: own process group (Ctrl-C reaches only us; we shut it down).
+struct Options {
+  std::string aircraft;
+  std::string out_dir;
+  std::int64_t steps{360};
+  double speed_m_per_s{10.0};
+  bool standalone{false};
+  hfm::sim::AzimuthStep azimuth_step{hfm::sim::AzimuthStep::FromDegrees(1.0)};
+  std::string server{HFM_LOADS_SERVER_PATH};
+  int np{0};
+  std::string endpoint;
+  std::string checkpoint_tag;
+  std::string restart_from;
+  double step_deadline_s{60.0};
+  double heartbeat_timeout_s{5.0};
+  int hold_revolutions{0};
+};
+
+/// The server child, in its own process group (Ctrl-C reaches only us; we shut it down): on
+/// leaving, it gets 5 s to end by itself (after the session's Shutdown or Abort), then SIGTERM.
 class ServerProcess {
  public:
-  ServerProcess(const std::vector<std::string>& argv) {
-    int out[2];
-    if (::pipe(out) != 0) throw std::runtime_error("pipe failed");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    std::vector<char*> args;
-    std::vector<std::string> copy = argv;
-    for (auto& a : copy) args.push_back(a.data());
-    args.push_back(nullptr);
-    const int rc = ::posix_spawnp(&pid_, args[0], &fa, &attr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    posix_spawnattr_destroy(&attr);
-    ::close(out[1]);
-    fd_ = out[0];
-    if (rc != 0) throw common::InputError("coupled_run: cannot start server '" + argv[0] + "': " + std::strerror(rc));
-    std::fprintf(stderr, "coupled_run: server pid %d: %s\n", static_cast<int>(pid_), argv[0].c_str());
+  explicit ServerProcess(const std::vector<std::string>& argv) : process_(MakeOptions(argv)) {
+    std::fprintf(stderr, "coupled_run: server pid %d: %s\n", static_cast<int>(process_.pid()),
+                 argv[0].c_str());
   }
-  ~ServerProcess() { Stop(5.0); if (fd_ >= 0) ::close(fd_); }
-  pid_t pid() const { return pid_; }
+  ~ServerProcess() { process_.WaitOrTerminate(5.0); }
 
+  /// The endpoint of the server's "LISTENING <endpoint>" line (earlier lines are skipped).
   std::string WaitListening(double timeout_s) {
-    std::string buf;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (true) {
-      const auto nl = buf.find('\n');
-      if (nl != std::string::npos) {
-        const std::string line = buf.substr(0, nl);
-        if (line.rfind("LISTENING ", 0) == 0) return line.substr(10);
-        buf.erase(0, nl + 1);
-        continue;
-      }
-      const int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count());
-      if (left <= 0 || g_signal) break;
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, std::min(left, 200)) <= 0) continue;
-      char tmp[1024];
-      const ssize_t n = ::read(fd_, tmp, sizeof tmp);
-      if (n <= 0) break;
-      buf.append(tmp, static_cast<size_t>(n));
+    while (!g_signal && !process_.at_end_of_output()) {
+      const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+      if (left <= 0) break;
+      const auto line = process_.ReadLine(std::min(left, 0.2));
+      if (line && line->rfind("LISTENING ", 0) == 0) return line->substr(10);
     }
-    throw common::InputError("coupled_run: the server did not report 'LISTENING <endpoint>' within " +
-                          std::to_string(timeout_s) + " s; see its messages above");
+    if (g_signal)
+      throw Interrupted("coupled_run: interrupted by signal " + std::to_string(g_signal) +
+                        " while waiting for the server");
+    throw std::runtime_error("coupled_run: the server '" + process_.program() +
+                             "' did not report 'LISTENING <endpoint>' within " +
+                             common::FormatDouble(timeout_s) + " s; see its messages above");
   }
-  /// Waits for the server to exit; SIGTERM then SIGKILL its process group after timeout_s.
-  std::optional<int> Stop(double timeout_s) {
-    if (exit_code_ || pid_ <= 0) return exit_code_;
-    for (int phase = 0; phase < 3; ++phase) {
-      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(phase == 0 ? timeout_s : 2.0);
-      while (std::chrono::steady_clock::now() < end) {
-        int st = 0;
-        if (::waitpid(pid_, &st, WNOHANG) == pid_) {
-          exit_code_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-          return exit_code_;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      }
-      ::kill(-pid_, phase == 0 ? SIGTERM : SIGKILL);
-    }
-    return exit_code_;
-  }
+  /// Waits up to timeout_s for the server to exit; then SIGTERM, SIGKILL its process group.
+  std::optional<int> Stop(double timeout_s) { return process_.WaitOrTerminate(timeout_s); }
 
  private:
-  pid_t pid_{-1};
-  int fd_{-1};
-  std::optional<int> exit_code_;
+  static common::ProcessOptions MakeOptions(const std::vector<std::string>& argv) {
+    common::ProcessOptions o;
+    o.argv = argv;
+    o.stdout_to = common::ProcessOutput::kPipe;
+    o.new_process_group = true;
+    return o;
+  }
+  common::Process process_;
 };
 
 std::string Hex(double v) {
@@ -134,30 +113,25 @@ std::string Hex(double v) {
   return b;
 }
 
-struct ClientCheckpoint {
-  int64_t next_step{};
-  Eigen::VectorXd x;
-  hfm::sim::IntegratorMemory memory;
-};
-
-void WriteCheckpoint(const std::string& path, const ClientCheckpoint& c) {
-  std::ofstream f(path);
-  f << "coupled_run checkpoint\nnext_step " << c.next_step << "\nx " << c.x.size();
+/// The client half of a checkpoint: the SimulationState (x, integrator memory, next step).
+void WriteCheckpoint(const std::string& path, const hfm::sim::SimulationState& c) {
+  std::ostringstream f;
+  f << "coupled_run checkpoint\nnext_step " << c.step << "\nx " << c.x.size();
   for (int i = 0; i < c.x.size(); ++i) f << " " << Hex(c.x[i]);
   f << "\nhas_previous " << (c.memory.has_previous ? 1 : 0) << "\nprevious_xDt " << c.memory.previous_xDt.size();
   for (int i = 0; i < c.memory.previous_xDt.size(); ++i) f << " " << Hex(c.memory.previous_xDt[i]);
   f << "\n";
-  if (!f) throw common::InputError("coupled_run: cannot write checkpoint '" + path + "'");
+  common::WriteFileAtomically(path, f.str());
 }
 
-ClientCheckpoint ReadCheckpoint(const std::string& path) {
+hfm::sim::SimulationState ReadCheckpoint(const std::string& path, double dt) {
   std::ifstream f(path);
   if (!f) throw common::InputError("coupled_run: no checkpoint '" + path + "'; use the --out/--checkpoint-tag of the first run");
-  ClientCheckpoint c;
+  hfm::sim::SimulationState c;
   std::string header, key, v;
   std::getline(f, header);
   int n = 0, has = 0;
-  f >> key >> c.next_step >> key >> n;
+  f >> key >> c.step >> key >> n;
   c.x.resize(n);
   for (int i = 0; i < n; ++i) { f >> v; c.x[i] = std::strtod(v.c_str(), nullptr); }
   f >> key >> has >> key >> n;
@@ -165,24 +139,19 @@ ClientCheckpoint ReadCheckpoint(const std::string& path) {
   c.memory.previous_xDt.resize(n);
   for (int i = 0; i < n; ++i) { f >> v; c.memory.previous_xDt[i] = std::strtod(v.c_str(), nullptr); }
   if (!f) throw common::InputError("coupled_run: checkpoint '" + path + "' is truncated or malformed");
+  c.t = c.step * dt;
   return c;
 }
 
-int Run(const std::map<std::string, std::string>& args) {
-  auto get = [&](const std::string& k, const std::string& def) {
-    auto it = args.find(k);
-    return it == args.end() ? def : it->second;
-  };
-  const std::string aircraft = get("--aircraft", "");
-  const std::string out_dir = get("--out", "");
-  if (aircraft.empty() || out_dir.empty()) throw common::InputError("coupled_run: --aircraft FILE and --out DIR are required");
-  const bool standalone = args.count("--standalone") != 0;
-  const auto heli = hfm::vehicle::Helicopter::FromFile(aircraft);
+
+common::ExitCode Run(const Options& o) {
+  const auto heli = hfm::vehicle::Helicopter::FromFile(o.aircraft);
   const hfm::vehicle::Environment env;
-  const auto azimuth_step = hfm::sim::AzimuthStep::FromDegrees(std::stod(get("--azimuth-step-deg", "1")));
-  const double dt = hfm::sim::CalcTimeStep(heli, azimuth_step);
-  const int64_t steps = std::stoll(get("--steps", "360"));
-  const double speed = std::stod(get("--speed-mps", "10"));
+  hfm::sim::SimulationConfig sim_cfg;  // RK4, the manoeuvre's length is o.steps
+  sim_cfg.azimuth_step = o.azimuth_step;
+  hfm::sim::Stepper stepper(heli, env, sim_cfg);
+  const double dt = stepper.dt();
+  const double speed = o.speed_m_per_s;
 
   // Initial condition: the trim guess at the given speed (cheap and repeatable); the pull-up
   // of the seed (Fig. 14) on top of its collective.
@@ -191,42 +160,46 @@ int Run(const std::map<std::string, std::string>& args) {
   const auto guess = hfm::trim::MakeTrimGuess(heli, cond);
   const double theta = guess[3], phi = guess[4];
   const Eigen::Vector3d v_EB_B = hfm::CalcRotationEB(phi, theta, 0.0).transpose() * Eigen::Vector3d(speed, 0, 0);
-  ClientCheckpoint state{0, heli.MakeInitialState(v_EB_B, phi, theta, 0.0, env), {}};
+  hfm::sim::SimulationState state = stepper.Start(heli.MakeInitialState(v_EB_B, phi, theta, 0.0, env));
   Eigen::VectorXd u0(hfm::vehicle::kNumControls);
   u0 << guess[0], guess[1], guess[2], guess[5];
   const hfm::sim::CollectivePullup pullup;
 
-  const std::string restart = get("--restart-from", "");
-  if (!restart.empty()) state = ReadCheckpoint(out_dir + "/" + restart + ".client");
+  const std::string& restart = o.restart_from;
+  if (!restart.empty()) state = ReadCheckpoint(o.out_dir + "/" + restart + ".client", dt);
+  if (o.hold_revolutions > 0 && (!restart.empty() || !o.checkpoint_tag.empty()))
+    throw common::InputError("coupled_run: --hold-revolutions applies to a fresh start without "
+                             "checkpoints (the cancelled residual is not part of a checkpoint); "
+                             "drop --restart-from/--checkpoint-tag or the hold");
 
   std::unique_ptr<ServerProcess> server;
   std::unique_ptr<coupling::RemoteLoadsSource> remote;
   hfm::vehicle::ModelLoadsSource model(heli, env);
   hfm::loads::LoadsSource* source = &model;
-  if (!standalone) {
+  if (!o.standalone) {
     std::vector<std::string> argv;
-    const int np = std::stoi(get("--np", "0"));
-    if (np > 0) argv = {"mpirun", "-np", std::to_string(np), "--oversubscribe"};
-    const std::string endpoint = get("--endpoint", "ipc:///tmp/coupled_run_" + std::to_string(::getpid()));
-    for (const std::string& a : {get("--server", HFM_LOADS_SERVER_PATH), std::string("--aircraft"), aircraft,
-                                 std::string("--endpoint"), endpoint, std::string("--checkpoint-dir"), out_dir,
-                                 std::string("--azimuth-step-deg"), get("--azimuth-step-deg", "1")})
+    if (o.np > 0) argv = {"mpirun", "-np", std::to_string(o.np), "--oversubscribe"};
+    const std::string endpoint =
+        o.endpoint.empty() ? "ipc:///tmp/coupled_run_" + std::to_string(::getpid()) : o.endpoint;
+    for (const std::string& a : {o.server, std::string("--aircraft"), o.aircraft,
+                                 std::string("--endpoint"), endpoint, std::string("--checkpoint-dir"), o.out_dir,
+                                 std::string("--azimuth-step-deg"), common::FormatDouble(o.azimuth_step.deg())})
       argv.push_back(a);
     server = std::make_unique<ServerProcess>(argv);
     coupling::ClientConfig cfg;
     cfg.endpoint = server->WaitListening(60.0);
     cfg.identity = "coupled_run (libhfm)";
     cfg.capabilities = {"checkpoint"};
-    cfg.step_deadline_s = std::stod(get("--step-deadline-s", "60"));
-    cfg.heartbeat_timeout_s = std::stod(get("--heartbeat-timeout-s", "5"));
-    remote = std::make_unique<coupling::RemoteLoadsSource>(heli, env, azimuth_step, cfg);
+    cfg.step_deadline_s = o.step_deadline_s;
+    cfg.heartbeat_timeout_s = o.heartbeat_timeout_s;
+    remote = std::make_unique<coupling::RemoteLoadsSource>(heli, env, o.azimuth_step, cfg);
     std::fprintf(stderr, "coupled_run: coupled with %s\n", remote->session().server_identity().c_str());
-    if (!restart.empty()) remote->session().Restart(state.next_step - 1, state.next_step * dt, restart);
+    if (!restart.empty()) remote->session().Restart(state.step - 1, state.step * dt, restart);
     source = remote.get();
   }
 
   // CSV: one complete row per step, flushed.
-  const std::string csv_path = out_dir + "/trajectory" + (restart.empty() ? "" : "_restart") + ".csv";
+  const std::string csv_path = o.out_dir + "/trajectory" + (restart.empty() ? "" : "_restart") + ".csv";
   std::FILE* csv = std::fopen(csv_path.c_str(), "w");
   if (!csv) throw common::InputError("coupled_run: cannot write '" + csv_path + "'");
   std::fprintf(csv, "step,t_s");
@@ -235,66 +208,54 @@ int Run(const std::map<std::string, std::string>& args) {
 
   // Seed Section 3.3: hold the body while the rotor (and the CFD flow) settle, measure the
   // residual loads and cancel them for the manoeuvre that follows.
-  const int hold_revolutions = std::stoi(get("--hold-revolutions", "0"));
   std::unique_ptr<hfm::sim::ResidualCancellingLoadsSource> cancelling;
-  if (hold_revolutions > 0) {
-    if (!restart.empty() || !get("--checkpoint-tag", "").empty())
-      throw common::InputError("coupled_run: --hold-revolutions applies to a fresh start without "
-                            "checkpoints (the cancelled residual is not part of a checkpoint); "
-                            "drop --restart-from/--checkpoint-tag or the hold");
-    hfm::sim::SimulationConfig hold_cfg;
-    hold_cfg.azimuth_step = azimuth_step;
+  if (o.hold_revolutions > 0) {
     const hfm::sim::HeldStart held = hfm::sim::HoldAndMeasureResidual(
-        heli, env, state.x, u0, hold_cfg, hold_revolutions, *source, state.next_step);
-    state.x = held.state;
-    state.next_step += held.num_steps;
+        heli, env, state.x, u0, sim_cfg, o.hold_revolutions, *source, state.step);
+    state = stepper.Start(held.state, state.step + held.num_steps);
     std::fprintf(stderr, "coupled_run: held %d revolutions; residual F = (%.1f, %.1f, %.1f) N, "
-                         "M = (%.1f, %.1f, %.1f) N m cancelled\n", hold_revolutions,
+                         "M = (%.1f, %.1f, %.1f) N m cancelled\n", o.hold_revolutions,
                  held.residual[0], held.residual[1], held.residual[2], held.residual[3],
                  held.residual[4], held.residual[5]);
     cancelling = std::make_unique<hfm::sim::ResidualCancellingLoadsSource>(*source, held.residual);
     source = cancelling.get();
   }
 
-  hfm::sim::StateIntegrator integrator(heli, env, hfm::sim::IntegrationMethod::kRk4);
   Eigen::VectorXd u = u0;
-  hfm::vehicle::Evaluation ev;
   const auto t0 = std::chrono::steady_clock::now();
-  const int64_t end = state.next_step + steps;
-  const int64_t manoeuvre_start = hold_revolutions > 0 ? state.next_step : 0;
-  for (int64_t n = state.next_step; n < end; ++n) {
+  const std::int64_t end = state.step + o.steps;
+  const std::int64_t manoeuvre_start = o.hold_revolutions > 0 ? state.step : 0;
+  while (!hfm::sim::IsFinished(state, end)) {
     if (g_signal) {
-      const std::string why = "coupled_run: interrupted by signal " + std::to_string(g_signal) + " at step " + std::to_string(n);
+      const std::string why = "coupled_run: interrupted by signal " + std::to_string(g_signal) +
+                              " at step " + std::to_string(state.step);
       if (remote) remote->session().Abort(why);
       throw Interrupted(why);
     }
-    const double t = n * dt;
     u = u0;
-    u[hfm::vehicle::kTheta0] += pullup.CalcDeltaCollective((n - manoeuvre_start) * dt);
-    const hfm::loads::AircraftLoads loads = source->CalcLoads({n, t, dt, &state.x, &u});
-    integrator.Step(dt, u, &state.x, &state.memory, &ev, &loads);
-    std::fprintf(csv, "%lld,%.17g", static_cast<long long>(n + 1), (n + 1) * dt);
+    u[hfm::vehicle::kTheta0] += pullup.CalcDeltaCollective((state.step - manoeuvre_start) * dt);
+    stepper.Advance(&state, u, source);
+    std::fprintf(csv, "%lld,%.17g", static_cast<long long>(state.step), state.t);
     for (int i = 0; i < state.x.size(); ++i) std::fprintf(csv, ",%.17g", state.x[i]);
     std::fprintf(csv, "\n");
     std::fflush(csv);
   }
   std::fclose(csv);
-  state.next_step = end;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string tag = get("--checkpoint-tag", "");
-  if (!tag.empty()) {
-    WriteCheckpoint(out_dir + "/" + tag + ".client", state);
-    if (remote) remote->session().Checkpoint(end - 1, end * dt, tag);
+  if (!o.checkpoint_tag.empty()) {
+    WriteCheckpoint(o.out_dir + "/" + o.checkpoint_tag + ".client", state);
+    if (remote) remote->session().Checkpoint(end - 1, end * dt, o.checkpoint_tag);
   }
   if (remote) {
     remote->Shutdown();
     const auto rc = server->Stop(10.0);
-    if (rc != 0) throw common::InputError("coupled_run: the server exited with code " + std::to_string(rc.value_or(-1)));
+    if (rc != 0)
+      throw std::runtime_error("coupled_run: the server exited with code " + std::to_string(rc.value_or(-1)));
   }
   std::printf("coupled_run: %lld steps (dt %.6g s) %s in %.3f s wall (%.1f us/step); trajectory %s\n",
-              static_cast<long long>(steps), dt, standalone ? "standalone" : "coupled", wall, 1e6 * wall / std::max<int64_t>(steps, 1),
-              csv_path.c_str());
-  return 0;
+              static_cast<long long>(o.steps), dt, o.standalone ? "standalone" : "coupled", wall,
+              1e6 * wall / std::max<std::int64_t>(o.steps, 1), csv_path.c_str());
+  return common::ExitCode::kSuccess;
 }
 
 }  // namespace
@@ -304,32 +265,49 @@ int main(int argc, char** argv) {
   sa.sa_handler = OnSignal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  try {
-    std::map<std::string, std::string> args;
-    for (int i = 1; i < argc; ++i) {
-      const std::string k = argv[i];
-      if (k == "--standalone") { args[k] = "1"; continue; }
-      static const std::vector<std::string> known = {
-          "--aircraft", "--out", "--steps", "--speed-mps", "--azimuth-step-deg", "--server",
-          "--np", "--endpoint", "--checkpoint-tag", "--restart-from", "--step-deadline-s",
-          "--heartbeat-timeout-s", "--hold-revolutions"};
-      if (k.rfind("--", 0) == 0 && std::find(known.begin(), known.end(), k) == known.end())
-        throw common::InputError("coupled_run: unknown option '" + k + "'; known options: --standalone, "
-                              "--aircraft, --out, --steps, --speed-mps, --azimuth-step-deg, --server, --np, "
-                              "--endpoint, --checkpoint-tag, --restart-from, --step-deadline-s, "
-                              "--heartbeat-timeout-s, --hold-revolutions");
-      if (k.rfind("--", 0) != 0 || i + 1 >= argc)
-        throw common::InputError("coupled_run: bad argument '" + k + "'; usage: coupled_run --aircraft FILE --out DIR "
-                              "[--steps N] [--speed-mps V] [--standalone] [--server PATH] [--np N] [--endpoint E] "
-                              "[--checkpoint-tag T] [--restart-from T]");
-      args[k] = argv[++i];
+  Options o;
+  CLI::App app{"coupled_run: the seed's collective pull-up with the aerodynamic loads from a "
+               "coupling server (started here) or, with --standalone, from the built-in model",
+               "coupled_run"};
+  app.add_option("--aircraft", o.aircraft, "aircraft file")->required()->type_name("FILE");
+  app.add_option("--out", o.out_dir, "output folder (trajectory CSV, checkpoints)")
+      ->required()
+      ->type_name("DIR");
+  app.add_option("--steps", o.steps, "steps of the manoeuvre")
+      ->check(cli::Integer(0, 1000000000000LL))
+      ->capture_default_str();
+  cli::AddNumber(app, "--speed-m-per-s", o.speed_m_per_s, "initial true airspeed [m/s]",
+                 common::Range::Closed(0.0, 100.0));
+  app.add_flag("--standalone", o.standalone, "loads from the built-in model, no server");
+  cli::AddAzimuthStep(app, o.azimuth_step);
+  app.add_option("--server", o.server, "server program (its options: those of hfm_loads_server)")
+      ->capture_default_str()
+      ->type_name("PATH");
+  cli::AddInteger(app, "--np", o.np, "run the server under mpirun -np N (0: directly)", 0, 4096);
+  app.add_option("--endpoint", o.endpoint, "ZeroMQ endpoint (default ipc:///tmp/coupled_run_<pid>)");
+  app.add_option("--checkpoint-tag", o.checkpoint_tag, "write a checkpoint with this tag at the end");
+  app.add_option("--restart-from", o.restart_from, "continue from the checkpoint with this tag");
+  cli::AddNumber(app, "--step-deadline-s", o.step_deadline_s, "deadline of one step's reply [s]",
+                 common::Range::Positive());
+  cli::AddNumber(app, "--heartbeat-timeout-s", o.heartbeat_timeout_s,
+                 "the server is lost after this long without a heartbeat [s]",
+                 common::Range::Positive());
+  cli::AddInteger(app, "--hold-revolutions", o.hold_revolutions,
+                  "hold the body this many revolutions first and cancel the residual loads "
+                  "(seed Section 3.3)", 0, 1000000);
+  app.footer(cli::ExitCodeHelp());
+  return cli::Run(app, argc, argv, [&] {
+    try {
+      return Run(o);
+    } catch (const Interrupted& e) {
+      std::fprintf(stderr, "%s; server shut down\n", e.what());
+      return common::ExitCode::kInterrupted;
+    } catch (const coupling::PeerLostError& e) {
+      std::fprintf(stderr, "coupled_run: error: %s\n", e.what());
+      return common::ExitCode::kPeerLost;
+    } catch (const coupling::ProtocolError& e) {
+      std::fprintf(stderr, "coupled_run: error: %s\n", e.what());
+      return common::ExitCode::kPeerRefused;
     }
-    return Run(args);
-  } catch (const Interrupted& e) {
-    std::fprintf(stderr, "%s; server shut down\n", e.what());
-    return 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "coupled_run: error: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -3,7 +3,7 @@
 # talks), built without MPI when none is found.
 if(TARGET coupling)
   add_executable(hfm_loads_server main.cc)
-  target_link_libraries(hfm_loads_server PRIVATE coupling hfm skdi_warnings)
+  target_link_libraries(hfm_loads_server PRIVATE coupling hfm app_cli skdi_warnings)
   find_package(MPI QUIET COMPONENTS CXX)
   if(MPI_CXX_FOUND)
     target_link_libraries(hfm_loads_server PRIVATE MPI::MPI_CXX)

@@ -5,16 +5,16 @@
 // the bridge and the template a CFD server follows: replace CalcStep with the CFD step.
 //
 // Usage: hfm_loads_server --aircraft FILE [--endpoint tcp://127.0.0.1:*] [--azimuth-step-deg 1]
-//                         [--checkpoint-dir .] [--hello-timeout-s 60]
+//                         [--checkpoint-dir .] [--hello-timeout-s 60]   (--help for more)
 // Prints "LISTENING <endpoint>" on stdout once bound (rank 0). Under mpirun every rank
 // starts; rank 0 talks, the others wait for the end of the session.
-// Exit codes: 0 shutdown, 1 error, 2 usage, 3 client lost, 4 handshake refused,
-//             5 client aborted, 6 no client.
+// Exit codes (common/exit_codes.h, through coupling::ToExitCode): 0 shutdown, 1 error,
+// 2 bad input (command line, aircraft file), 4 handshake refused, 5 client lost or aborted,
+// 6 no client.
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -23,6 +23,7 @@
 #include <mpi.h>
 #endif
 
+#include "apps/cli/cli.h"
 #include "coupling/remote_loads_source.h"
 #include "coupling/server_session.h"
 #include "common/units.h"
@@ -80,33 +81,27 @@ class SurrogateHandler final : public StepHandler {
   std::string dir_;
 };
 
-int Serve(const std::map<std::string, std::string>& args) {
-  auto get = [&](const std::string& k, const std::string& def) {
-    auto it = args.find(k);
-    return it == args.end() ? def : it->second;
-  };
-  const std::string aircraft = get("--aircraft", "");
-  if (aircraft.empty()) throw common::InputError("hfm_loads_server: --aircraft FILE is required");
-  const hfm::vehicle::Helicopter heli = hfm::vehicle::Helicopter::FromFile(aircraft);
+struct Options {
+  std::string aircraft;
+  std::string endpoint{"tcp://127.0.0.1:*"};
+  hfm::sim::AzimuthStep azimuth_step{hfm::sim::AzimuthStep::FromDegrees(1.0)};
+  std::string checkpoint_dir{"."};
+  double hello_timeout_s{60.0};
+};
+
+common::ExitCode Serve(const Options& o) {
+  const hfm::vehicle::Helicopter heli = hfm::vehicle::Helicopter::FromFile(o.aircraft);
   const hfm::vehicle::Environment env;
-  const auto azimuth_step = hfm::sim::AzimuthStep::FromDegrees(std::stod(get("--azimuth-step-deg", "1")));
   ServerConfig cfg;
-  cfg.endpoint = get("--endpoint", "tcp://127.0.0.1:*");
+  cfg.endpoint = o.endpoint;
   cfg.identity = "hfm_loads_server (libhfm surrogate, " + heli.config().name + ")";
   cfg.capabilities = {"checkpoint"};
-  cfg.agreement = MakeAgreement(heli, env, azimuth_step);
-  cfg.hello_timeout_s = std::stod(get("--hello-timeout-s", "60"));
+  cfg.agreement = MakeAgreement(heli, env, o.azimuth_step);
+  cfg.hello_timeout_s = o.hello_timeout_s;
   ServerSession server(cfg);
   std::cout << "LISTENING " << server.endpoint() << std::endl;
-  SurrogateHandler handler(heli, env, cfg.agreement, get("--checkpoint-dir", "."));
-  switch (server.Run(handler)) {
-    case ServerExit::kShutdown: return 0;
-    case ServerExit::kClientLost: return 3;
-    case ServerExit::kRefused: return 4;
-    case ServerExit::kClientAborted: return 5;
-    case ServerExit::kNoClient: return 6;
-  }
-  return 1;
+  SurrogateHandler handler(heli, env, cfg.agreement, o.checkpoint_dir);
+  return ToExitCode(server.Run(handler));
 }
 
 }  // namespace
@@ -119,20 +114,21 @@ int main(int argc, char** argv) {
 #endif
   int rc = 0;
   if (rank == 0) {
-    try {
-      std::map<std::string, std::string> args;
-      for (int i = 1; i < argc; ++i) {
-        const std::string k = argv[i];
-        if (k.rfind("--", 0) != 0 || i + 1 >= argc)
-          throw common::InputError("hfm_loads_server: bad argument '" + k + "'; usage: hfm_loads_server --aircraft FILE "
-                                "[--endpoint E] [--azimuth-step-deg D] [--checkpoint-dir DIR] [--hello-timeout-s S]");
-        args[k] = argv[++i];
-      }
-      rc = Serve(args);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "hfm_loads_server: %s\n", e.what());
-      rc = 1;
-    }
+    Options o;
+    CLI::App app{"hfm_loads_server: the surrogate loads server of the coupling bridge "
+                 "(libhfm's aerodynamic model behind the coupling.v1 protocol)",
+                 "hfm_loads_server"};
+    app.add_option("--aircraft", o.aircraft, "aircraft file")->required()->type_name("FILE");
+    app.add_option("--endpoint", o.endpoint, "ZeroMQ endpoint to bind (e.g. ipc:///tmp/x)")
+        ->capture_default_str();
+    cli::AddAzimuthStep(app, o.azimuth_step);
+    app.add_option("--checkpoint-dir", o.checkpoint_dir, "folder of the checkpoint files")
+        ->capture_default_str()
+        ->type_name("DIR");
+    cli::AddNumber(app, "--hello-timeout-s", o.hello_timeout_s,
+                   "wait this long for a client's Hello [s]", common::Range::Positive());
+    app.footer(cli::ExitCodeHelp());
+    rc = cli::Run(app, argc, argv, [&] { return Serve(o); });
   }
 #ifdef HFM_LOADS_SERVER_MPI
   // Ranks > 0 wait without spinning a core (a blocking barrier busy-polls in Open MPI).

@@ -1,16 +1,15 @@
-# hmb: the MPI flow solver program (mpirun -np N hmb case.cfg) and its benchmark.
-# The program links the hmb library, which brings libhfm's headers (hfm/core/hmb_nondim.h,
-# the one implementation of the seed's Table 2 non-dimensionalisation; hfm/io/config_file.h).
+# hmb: the MPI flow solver program (mpirun -np N hmb case.cfg) and its benchmark. The program
+# is argument handling only: the case file, the run and the outputs are hmb::run (the hmb
+# library, which links common and MPI, not hfm); with coupling_proto it also serves the
+# coupling protocol ([coupling] section) through the hmb_coupling library.
 if(TARGET hmb)
-  add_executable(hmb_app hmb_main.cc case_file.cc outputs.cc)
+  add_executable(hmb_app hmb_main.cc)
   set_target_properties(hmb_app PROPERTIES OUTPUT_NAME hmb)
-  target_link_libraries(hmb_app PRIVATE hmb skdi_warnings)
-  # With coupling_proto the program also serves the coupling protocol ([coupling] section).
-  if(TARGET coupling)
-    target_sources(hmb_app PRIVATE coupling_server.cc)
-    target_link_libraries(hmb_app PRIVATE coupling)
+  target_link_libraries(hmb_app PRIVATE hmb app_cli skdi_warnings)
+  if(TARGET hmb_coupling)
+    target_link_libraries(hmb_app PRIVATE hmb_coupling)
     target_compile_definitions(hmb_app PRIVATE HMB_WITH_COUPLING=1)
   endif()
   add_executable(hmb_bench hmb_bench.cc)
-  target_link_libraries(hmb_bench PRIVATE hmb skdi_warnings)
+  target_link_libraries(hmb_bench PRIVATE hmb app_cli skdi_warnings)
 endif()

@@ -18,7 +18,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <string>
+
+#include "apps/cli/cli.h"
 
 #include "hmb/grid/generators.h"
 #include "hmb/parallel/partition.h"
@@ -26,32 +29,10 @@
 
 using namespace hmb;
 
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  int rank = 0, size = 1;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  int n = 32, iters = 5, restart = 10, max_its = 10, jac_interval = 1, blocks = 1;
-  // GMRES(10), at most 10 iterations, rel_tol 0.1 (an inexact-Newton inner solve): the same
-  // number of pseudo-iterations to a residual drop as rel_tol 1e-2 on this box and a flat plate
-  // (12 % more on the lid-driven cavity) at less or equal CPU time; --rel-tol 1e-2 gives the
-  // settings of the earlier figures.
-  double rel_tol = 0.1;
-  for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--full")) n = 100;
-    else if (!std::strcmp(argv[a], "--cells") && a + 1 < argc) n = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--iters") && a + 1 < argc) iters = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--restart") && a + 1 < argc) restart = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--max-its") && a + 1 < argc) max_its = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--rel-tol") && a + 1 < argc) rel_tol = std::atof(argv[++a]);
-    else if (!std::strcmp(argv[a], "--jacobian-interval") && a + 1 < argc) jac_interval = std::atoi(argv[++a]);
-    else if (!std::strcmp(argv[a], "--blocks") && a + 1 < argc) blocks = std::atoi(argv[++a]);
-    else {
-      if (rank == 0) std::fprintf(stderr, "hmb_bench: unknown or incomplete option '%s'\n", argv[a]);
-      MPI_Finalize();
-      return 2;
-    }
-  }
+namespace {
+
+void Bench(int n, int iters, int restart, int max_its, double rel_tol, int jac_interval,
+           int blocks, int rank, int size) {
   grid::BoxConfig bc;
   bc.num_cells = {n, n, n};
   bc.bc = {grid::BcType::kFarField, ""};
@@ -118,6 +99,44 @@ int main(int argc, char** argv) {
                 1e6 * t_step / cells, 1e6 * t_step / cells / inner);
     std::printf("  memory                    : %8.0f bytes/cell (max over ranks)\n", bmax);
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  int n = 32, iters = 5, restart = 10, max_its = 10, jac_interval = 1, blocks = 1;
+  // GMRES(10), at most 10 iterations, rel_tol 0.1 (an inexact-Newton inner solve): the same
+  // number of pseudo-iterations to a residual drop as rel_tol 1e-2 on this box and a flat plate
+  // (12 % more on the lid-driven cavity) at less or equal CPU time; --rel-tol 1e-2 gives the
+  // settings of the earlier figures.
+  double rel_tol = 0.1;
+  if (rank != 0) {  // rank 0 speaks for every rank
+    std::cout.rdbuf(nullptr);
+    std::cerr.rdbuf(nullptr);
+  }
+  bool full = false;
+  CLI::App app{"hmb_bench: cost per cell of the hmb solver (prints figures; never a test)",
+               "hmb_bench"};
+  app.add_flag("--full", full, "n = 100 (1 M cells) instead of --cells");
+  cli::AddInteger(app, "--cells", n, "cells per direction of the n^3 box", 4, 1000);
+  cli::AddInteger(app, "--iters", iters, "timed repetitions of each measurement", 1, 1000000);
+  cli::AddInteger(app, "--restart", restart, "GMRES restart length", 1, 1000);
+  cli::AddInteger(app, "--max-its", max_its, "GMRES iterations at most per linear solve", 1, 100000);
+  cli::AddNumber(app, "--rel-tol", rel_tol, "GMRES relative tolerance",
+                 common::Range::OpenClosed(0.0, 1.0));
+  cli::AddInteger(app, "--jacobian-interval", jac_interval,
+                  "pseudo-iterations between Jacobian assemblies", 1, 1000000);
+  cli::AddInteger(app, "--blocks", blocks, "blocks per rank", 1, 100000);
+  app.footer(cli::ExitCodeHelp());
+  const int rc = cli::Run(app, argc, argv, [&] {
+    if (full) n = 100;
+    Bench(n, iters, restart, max_its, rel_tol, jac_interval, blocks, rank, size);
+    return common::ExitCode::kSuccess;
+  });
   MPI_Finalize();
-  return 0;
+  return rc;
 }

@@ -5,7 +5,7 @@
 // (where the session's own time goes). The server is a forked process; the session is measured
 // with inline step execution (the default) and with the worker thread.
 //
-// Usage: coupling_bench [num_steps=2000]
+// Usage: coupling_bench [--steps 2000]   (--help)
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli/cli.h"
 #include "coupling/client_session.h"
 #include "coupling/server_session.h"
 
@@ -113,8 +114,7 @@ std::string ReadEndpoint(int fd) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const int n = argc > 1 ? std::atoi(argv[1]) : 2000;
+int Bench(const int n) {
   const SessionAgreement a = Agreement();
   v1::Envelope req_env;
   *req_env.mutable_step_request() = MakeStepRequest(Input(0), a);
@@ -159,7 +159,7 @@ int main(int argc, char** argv) {
     Report("server: loads + encode reply", enc_rep);
     Report("client: decode + validate reply", dec_rep);
   }
-  for (const std::string base : {std::string("tcp://127.0.0.1:*"), "ipc:///tmp/coupling_bench_" + std::to_string(::getpid())}) {
+  for (const std::string& base : {std::string("tcp://127.0.0.1:*"), "ipc:///tmp/coupling_bench_" + std::to_string(::getpid())}) {
     const bool tcp = base.rfind("tcp", 0) == 0;
     std::printf("%s loopback:\n", tcp ? "TCP" : "IPC");
     {  // raw ZeroMQ
@@ -205,4 +205,17 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  int n = 2000;
+  CLI::App app{"coupling_bench: round-trip latency per coupling step (prints figures; not a test)",
+               "coupling_bench"};
+  cli::AddInteger(app, "--steps", n, "measured round trips per case (after 100 warm-up ones)", 1,
+                  100000000);
+  app.footer(cli::ExitCodeHelp());
+  return cli::Run(app, argc, argv, [&] {
+    Bench(n);
+    return common::ExitCode::kSuccess;
+  });
 }

@@ -94,6 +94,17 @@ const char* ToString(ServerExit e) {
   return "?";
 }
 
+common::ExitCode ToExitCode(ServerExit e) {
+  switch (e) {
+    case ServerExit::kShutdown: return common::ExitCode::kSuccess;
+    case ServerExit::kClientAborted:
+    case ServerExit::kClientLost: return common::ExitCode::kPeerLost;
+    case ServerExit::kRefused: return common::ExitCode::kPeerRefused;
+    case ServerExit::kNoClient: return common::ExitCode::kNoPeer;
+  }
+  return common::ExitCode::kFailure;
+}
+
 ServerSession::ServerSession(ServerConfig cfg) : cfg_(std::move(cfg)) {
   transport_ = std::make_unique<Transport>(Transport::Role::kRouterBind, cfg_.endpoint, cfg_.transport);
   std::random_device rd;

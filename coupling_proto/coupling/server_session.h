@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "common/exit_codes.h"
 #include "coupling/codec.h"
 #include "coupling/transport.h"
 #include "coupling/types.h"
@@ -98,6 +99,10 @@ enum class ServerExit {
   kNoClient,       ///< No Hello within hello_timeout_s.
 };
 const char* ToString(ServerExit e);
+/// The exit status of a server program (common/exit_codes.h, the one map): kShutdown ->
+/// kSuccess, kClientLost and kClientAborted -> kPeerLost, kRefused -> kPeerRefused,
+/// kNoClient -> kNoPeer. Every coupling server (hfm_loads_server, hmb) exits with it.
+common::ExitCode ToExitCode(ServerExit e);
 
 class StepWorker;  // server_session.cc: the thread that runs StepHandler::CalcStep
 

@@ -24,3 +24,9 @@ endif()
 add_dependencies(coupling_test coupling_test_peer)
 catch_discover_tests(coupling_test TEST_PREFIX "coupling: "
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The benchmark's command line (CLI11): a bad number exits 2 naming the option.
+add_test(NAME "coupling: coupling_bench refuses a bad number"
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:coupling_bench> "-DARGS=--steps|1abc"
+          -DEXPECT_CODE=2 "-DEXPECT_TEXT=coupling_bench: error: --steps: '1abc': expected an integer"
+          -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)

@@ -125,7 +125,7 @@ TEST_CASE("a restart from a checkpoint the server does not have is refused", "[c
   REQUIRE(RunToEnd(with({"--steps", "5", "--checkpoint-tag", "c5"})) == 0);
   ::unlink((dir + "/c5.server").c_str());
   std::string err;
-  CHECK(RunToEnd(with({"--steps", "5", "--restart-from", "c5"}), &err) == 1);
+  CHECK(RunToEnd(with({"--steps", "5", "--restart-from", "c5"}), &err) == 4);  // kPeerRefused
   CHECK_THAT(err, Catch::Contains("cannot restart from checkpoint 'c5'") && Catch::Contains("no checkpoint"));
 }
 
@@ -150,7 +150,7 @@ TEST_CASE("coupled_run reports a killed server, exits non-zero, and leaves a rea
   }
   ::kill(server, SIGKILL);
   const auto rc = run.Wait(30.0);
-  CHECK(rc == 1);
+  CHECK(rc == 5);  // ExitCode::kPeerLost
   CHECK_THAT(run.Stderr(), Catch::Contains("the server hung or died"));
   // Every row that was on disk before the kill is still there, complete (header excluded).
   CHECK(ReadCsv(dir + "/trajectory.csv").size() >= 10);
@@ -214,14 +214,44 @@ TEST_CASE("held start with the residual cancelled, coupled and standalone alike 
   CHECK(a.front()[0] == 145.0);
 }
 
-TEST_CASE("coupled_run refuses an unknown option and a hold with checkpoints", "[coupling]") {
+TEST_CASE("coupled_run refuses an unknown option, a bad number and a hold with checkpoints",
+          "[coupling]") {
   std::string err;
-  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--stps", "5"}, &err) != 0);
-  CHECK_THAT(err, Catch::Contains("unknown option '--stps'"));
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--stps", "5"}, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("coupled_run: error: The following arguments were not expected:") &&
+                      Catch::Contains("--stps"));
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--azimuth-step-deg", "1abc"}, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("--azimuth-step-deg: '1abc': expected"));
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--speed-m-per-s", "1abc"}, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("--speed-m-per-s: '1abc': expected a number in [0, 100]"));
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--speed-mps", "10"}, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("--speed-mps"));  // the old spelling is gone
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad"), "--steps", "1abc"}, &err) == 2);
+  CHECK_THAT(err, Catch::Contains("--steps: '1abc': expected an integer"));
   CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad2"), "--standalone",
                   "--hold-revolutions", "1", "--checkpoint-tag", "x"},
-                 &err) != 0);
+                 &err) == 2);
   CHECK_THAT(err, Catch::Contains("--hold-revolutions applies to a fresh start"));
+  CHECK(RunToEnd({"--aircraft", kAircraft, "--out", MakeDir("bad3"), "--server",
+                  "/nonexistent/coupling_server", "--steps", "1"},
+                 &err) == 2);
+  CHECK_THAT(err, Catch::Contains("cannot start '/nonexistent/coupling_server': No such file or directory"));
+}
+
+TEST_CASE("hfm_loads_server refuses a bad number naming the option", "[coupling]") {
+  ChildProcess server({HFM_LOADS_SERVER, "--aircraft", kAircraft, "--azimuth-step-deg", "1abc"});
+  CHECK(server.Wait(30.0) == 2);
+  CHECK_THAT(server.Stderr(), Catch::Contains("hfm_loads_server: error: --azimuth-step-deg: '1abc': expected"));
+  ChildProcess timeout({HFM_LOADS_SERVER, "--aircraft", kAircraft, "--hello-timeout-s", "-1"});
+  CHECK(timeout.Wait(30.0) == 2);
+  CHECK_THAT(timeout.Stderr(), Catch::Contains("--hello-timeout-s: '-1': expected"));
+}
+
+TEST_CASE("hfm_loads_server without a client exits with kNoPeer", "[coupling][liveness]") {
+  ChildProcess server({HFM_LOADS_SERVER, "--aircraft", kAircraft, "--endpoint", "tcp://127.0.0.1:*",
+                       "--hello-timeout-s", "0.5"});
+  server.WaitListening();
+  CHECK(server.Wait(30.0) == 6);  // ExitCode::kNoPeer
 }
 
 TEST_CASE("hybrid trim with its loads from the surrogate server over the bridge",

@@ -346,7 +346,7 @@ TEST_CASE("a client that disappears is noticed and the server exits cleanly", "[
   ChildProcess client({COUPLING_TEST_PEER, "client", "--endpoint", bound, "--steps", "5", "--vanish-after", "2"});
   CHECK(client.ReadLine() == std::optional<std::string>("VANISHING after 2 steps"));
   CHECK(client.Wait(10.0) == 0);
-  CHECK(server.Wait(15.0) == 3);  // kClientLost, a normal exit
+  CHECK(server.Wait(15.0) == 5);  // kClientLost -> ExitCode::kPeerLost, a normal exit
   CHECK_THAT(server.Stderr(), Catch::Contains("client disconnected and did not reconnect"));
 }
 

@@ -12,7 +12,8 @@
 //   nan | garbage | truncated | out-of-order | missing-load | version2
 //                 a raw ROUTER that shakes hands correctly (version2: not even that) and then
 //                 answers every StepRequest with the named fault
-// Exit codes of serve: 0 shutdown, 3 client lost, 4 refused, 5 client aborted, 6 no client.
+// Exit codes of serve (coupling::ToExitCode, common/exit_codes.h): 0 shutdown, 4 refused,
+// 5 client lost or aborted, 6 no client.
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -150,14 +151,7 @@ int Serve(const std::map<std::string, std::string>& args) {
   TestHandler h(a, mode, std::stoll(Get(args, "--at-step", "-1")), std::stoi(Get(args, "--step-ms", "0")),
                 Get(args, "--report", "1") == "1",
                 Get(args, "--dir", "/tmp"));
-  switch (server.Run(h)) {
-    case ServerExit::kShutdown: return 0;
-    case ServerExit::kClientLost: return 3;
-    case ServerExit::kRefused: return 4;
-    case ServerExit::kClientAborted: return 5;
-    case ServerExit::kNoClient: return 6;
-  }
-  return 1;
+  return common::ToInt(ToExitCode(server.Run(h)));
 }
 
 int Client(const std::map<std::string, std::string>& args) {

@@ -78,8 +78,18 @@ hmb_program_bad_case(motion_si ${_cases}/bad_motion_si.cfg "[motion] velocity_m_
 hmb_program_bad_case(coupling_steps ${_cases}/bad_coupling_steps.cfg "bad_coupling_steps.cfg:14: [time] steps = 10: with a [coupling] section the coupling client decides")
 hmb_program_bad_case(coupling_family ${_cases}/bad_coupling_family.cfg "[coupling.component.fuselage] wall_family = fuselage: the grid has no no-slip wall of family 'fuselage'")
 hmb_program_bad_case(coupling_reference ${_cases}/bad_coupling_reference.cfg "[coupling] a coupled run needs a [reference] section")
-hmb_program_bad_case(no_case "--restart" "--restart: expected a file name")
+hmb_program_bad_case(no_case "--restart" "--restart: 1 required FILE missing")
+hmb_program_bad_case(no_case_file "" "hmb: error: case is required")
+hmb_program_bad_case(unknown_option "${_cases}/plot3d_ok.cfg|--restrat|x.hmbr" "--restrat")
 hmb_program_bad_case(missing_restart "${_cases}/plot3d_ok.cfg|--restart|nonexistent.hmbr" "nonexistent.hmbr")
+# The benchmark's command line (CLI11): a bad number exits 2 naming the option.
+add_test(NAME hmb.program.bench_bad_number
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=${MPIEXEC_EXECUTABLE}
+          "-DARGS=-np|1|--oversubscribe|$<TARGET_FILE:hmb_bench>|--cells|1abc"
+          -DEXPECT_CODE=2 "-DEXPECT_TEXT=hmb_bench: error: --cells: '1abc': expected an integer in [4, 1000]"
+          -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)
+set_tests_properties(hmb.program.bench_bad_number PROPERTIES ENVIRONMENT "${_hmb_prog_env}"
+  TIMEOUT 60 LABELS "hmb;mpi;program")
 # ... and the same Plot3D grid with its connectivity file runs.
 add_test(NAME hmb.program.plot3d_case
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 1 --oversubscribe $<TARGET_FILE:hmb_app>

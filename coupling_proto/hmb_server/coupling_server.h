@@ -1,6 +1,6 @@
-// hmb as a coupling.v1 server (coupling_proto/README.md): `mpirun -np N hmb case.cfg` with a
-// [coupling] section answers a flight-mechanics client step by step instead of running
-// [time] steps of its own. Rank 0 holds the session; every command is broadcast to all ranks,
+// hmb as a coupling.v1 server (coupling_proto/README.md), target hmb_coupling (links hmb and
+// coupling): `mpirun -np N hmb case.cfg` with a [coupling] section answers a
+// flight-mechanics client step by step instead of running [time] steps of its own. Rank 0 holds the session; every command is broadcast to all ranks,
 // which run the flow solver together.
 //
 // The grid and the aircraft (seed Section 2.4, earth-fixed frame): the grid moves rigidly with
@@ -29,19 +29,23 @@
 
 #include <mpi.h>
 
-#include "case_file.h"
+#include "common/exit_codes.h"
+#include "hmb/run/case_file.h"
 #include "hmb/parallel/block_distribution.h"
 #include "hmb/solver/flow_solver.h"
 
-namespace hmb::app {
+namespace hmb_server {
 
 /// Serves one coupling session (collective over comm; rank 0 talks). Prints
-/// "LISTENING <endpoint>" on stdout (rank 0) once bound. Returns the program's exit code:
-/// 0 after the client's Shutdown, 3 if the client was lost or aborted, 4 if the handshake was
-/// refused, 6 if no client came. Throws like the solver on failures during a step.
+/// "LISTENING <endpoint>" on stdout (rank 0) once bound. Returns the program's exit code
+/// (coupling::ToExitCode of the session's end on rank 0; kSuccess on the other ranks): kSuccess after the
+/// client's Shutdown, kPeerLost if the client was lost or aborted, kPeerRefused if the
+/// handshake was refused, kNoPeer if no client came. Throws like the solver on failures
+/// during a step.
 /// @pre c.coupling.enabled; s built on `grid` (the case grid at t = 0, partitioned), nothing
 /// stepped yet.
-int ServeCoupling(const Case& c, solver::FlowSolver& s, const grid::MultiBlockGrid& grid,
-                  const parallel::BlockDistribution& dist, MPI_Comm comm);
+common::ExitCode ServeCoupling(const hmb::run::Case& c, hmb::solver::FlowSolver& s,
+                               const hmb::grid::MultiBlockGrid& grid,
+                               const hmb::parallel::BlockDistribution& dist, MPI_Comm comm);
 
-}  // namespace hmb::app
+}  // namespace hmb_server

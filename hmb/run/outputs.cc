@@ -1,4 +1,4 @@
-#include "outputs.h"
+#include "hmb/run/outputs.h"
 
 #include <cmath>
 #include <filesystem>
@@ -11,7 +11,7 @@
 #include "hmb/io/wall_loads.h"
 #include "hmb/parallel/abort.h"
 
-namespace hmb::app {
+namespace hmb::run {
 
 namespace {
 
@@ -300,4 +300,4 @@ ProgramRestartState ReadRestartFile(const std::string& path, const Case& c, solv
   return p;
 }
 
-}  // namespace hmb::app
+}  // namespace hmb::run

@@ -1,4 +1,4 @@
-#include "coupling_server.h"
+#include "hmb_server/coupling_server.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,10 +17,13 @@
 #include "hfm/core/frames.h"
 #include "hmb/io/wall_loads.h"
 #include "hmb/parallel/abort.h"
-#include "outputs.h"
+#include "hmb/run/outputs.h"
 
-namespace hmb::app {
+namespace hmb_server {
 namespace {
+
+using namespace hmb;
+using namespace hmb::run;
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -284,8 +287,9 @@ class Handler final : public coupling::StepHandler {
 
 }  // namespace
 
-int ServeCoupling(const Case& c, solver::FlowSolver& s, const grid::MultiBlockGrid& grid,
-                  const parallel::BlockDistribution& dist, MPI_Comm comm) {
+common::ExitCode ServeCoupling(const Case& c, solver::FlowSolver& s,
+                               const grid::MultiBlockGrid& grid,
+                               const parallel::BlockDistribution& dist, MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   CoupledFlow flow(c, s, grid, dist, comm);
@@ -302,7 +306,7 @@ int ServeCoupling(const Case& c, solver::FlowSolver& s, const grid::MultiBlockGr
           case Command::kRestart: flow.Restart(m.tag, m.step_index, m.time_s); break;
           case Command::kStop:
             if (m.step_index == 1) flow.WriteFinalVtk();  // rank 0 does the same (collective)
-            return 0;
+            return common::ExitCode::kSuccess;
         }
       } catch (const std::exception&) {
       }
@@ -331,14 +335,7 @@ int ServeCoupling(const Case& c, solver::FlowSolver& s, const grid::MultiBlockGr
   flow.WriteFinalVtk();
   std::printf("hmb: coupling session ended (%s): %s; output in %s\n", coupling::ToString(exit),
               session.exit_message().c_str(), c.out_dir.c_str());
-  switch (exit) {
-    case coupling::ServerExit::kShutdown: return 0;
-    case coupling::ServerExit::kClientLost:
-    case coupling::ServerExit::kClientAborted: return 3;
-    case coupling::ServerExit::kRefused: return 4;
-    case coupling::ServerExit::kNoClient: return 6;
-  }
-  return 1;
+  return coupling::ToExitCode(exit);
 }
 
-}  // namespace hmb::app
+}  // namespace hmb_server

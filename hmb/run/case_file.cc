@@ -1,4 +1,4 @@
-#include "case_file.h"
+#include "hmb/run/case_file.h"
 
 #include <Eigen/Geometry>
 
@@ -13,7 +13,7 @@
 #include "hmb/io/plot3d.h"
 #include "hmb/io/probes.h"
 
-namespace hmb::app {
+namespace hmb::run {
 
 using common::ConfigSection;
 using common::Range;
@@ -359,4 +359,4 @@ Case ReadCase(const std::string& path) {
   return c;
 }
 
-}  // namespace hmb::app
+}  // namespace hmb::run

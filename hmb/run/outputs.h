@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "case_file.h"
+#include "hmb/run/case_file.h"
 #include "hmb/io/probes.h"
 #include "hmb/parallel/block_distribution.h"
 #include "hmb/solver/flow_solver.h"
 
-namespace hmb::app {
+namespace hmb::run {
 
 /// The grid at time t: the nodes of `grid` moved by the case's rigid motion (or unchanged).
 grid::MultiBlockGrid GridAtTime(const grid::MultiBlockGrid& grid, const MotionCase& motion, double t_nd);
@@ -89,4 +89,4 @@ ProgramRestartState ReadRestartFile(const std::string& path, const Case& c, solv
                                     const grid::MultiBlockGrid& grid,
                                     const parallel::BlockDistribution& dist, MPI_Comm comm);
 
-}  // namespace hmb::app
+}  // namespace hmb::run

@@ -1,0 +1,175 @@
+// The hmb case file: a typed Case and ReadCase, which parses and validates it
+// (common::ConfigDocument). The format:
+//
+// Case file (common/config_file.h format; unknown keys are errors with "did you mean").
+// Flow quantities are non-dimensional (suffix _nd; seed Table 2, common/hmb_nondim.h):
+// rho / rho_ref, u / V_ref, p / (rho_ref V_ref^2), x / L_ref, t / (L_ref / V_ref), with
+// rho_ref the free-stream density, L_ref = 1 grid unit and V_ref the velocity that `mach` and
+// `reynolds` refer to (free stream, lid or, earth-fixed, the rotor tip speed).
+//
+//   [grid]     generator = cavity | box | channel | flat_plate | cylinder | plot3d
+//              num_cells = [ni, nj, nk]                     (generators)
+//              cylinder: radius_nd (0.5), far_field_radius_nd (10), span_nd (0.1),
+//                        radial_stretch_ratio (1.15); wall family "cylinder"
+//              channel, flat_plate: wall_stretch_ratio (1)
+//              plot3d: plot3d_file = path; connectivity_file = path (boundary conditions and
+//                      connections; without it connections are searched and every other face
+//                      is an error "without a boundary condition")
+//   [flow]     mach = M_ref; reynolds = Re_ref (0: inviscid); prandtl; sutherland = bool;
+//              velocity_nd = [u, v, w] (free stream and initial velocity; [0, 0, 0] for the
+//              earth-fixed frame, the grid moving through still air);
+//              initial_velocity_nd = [..] (initial field only; default velocity_nd)
+//   [numerics] flux = osher | roe; first_order = bool; kappa; limiter = bool;
+//              low_mach_preconditioning = bool; cfl; cfl_max; cfl_growth;
+//              gmres_restart; gmres_max_iterations; gmres_rel_tol
+//   [time]     mode = steady | dual | explicit; steps (number of the last step: a continued
+//              run goes on up to it); dt_nd (dual/explicit); inner_iterations; inner_tol
+//              (dual); residual_drop (steady stop); explicit_cfl (explicit, 0.8)
+//   [wall.<family>]   velocity_nd = [..]; temperature_nd = T (isothermal; absent: adiabatic)
+//   [reference]       SI reference values (optional; used for dimensional output only):
+//              frame = earth_fixed: rotor_radius_m, rotor_speed_rad_per_s, density_kg_per_m3
+//                      (Table 2 "HMB earth-fixed frame" column: V_ref = Omega R, L_ref = 1 m)
+//              frame = wind_tunnel: rotor_radius_m, rotor_speed_rad_per_s, chord_m,
+//                      freestream_speed_m_per_s, density_kg_per_m3 (V_ref = U_inf,
+//                      L_ref = chord: Table 2 "wind-tunnel" column)
+//              frame = generic: length_m, velocity_m_per_s, density_kg_per_m3
+//   [motion]   rigid grid motion in the earth-fixed frame G (seed Sec. 2.4; needs mode = dual):
+//              velocity_nd | velocity_m_per_s = [..] (translation);
+//              rotation_rate_nd | rotation_rate_rad_per_s = [..]; centre_nd | centre_m = [..]
+//              (rotation centre at t = 0, moving with the translation); _m/_m_per_s/_rad_per_s
+//              need [reference]. No-slip walls move with the grid.
+//   [probe.<name>]    position_nd = [x, y, z] (in the grid at t = 0; moves with it)
+//   [loads.<family>]  moment_centre_nd = [..] (grid-attached, default origin);
+//              reference_area_nd (1); reference_length_nd (1)
+//   [output]   directory (.); basename (hmb); vtk_every (0: only at the end)
+//   [restart]  write_every = N (0: only at the end; a file is written at the end whenever
+//              write_every or file is given);
+//              file = name in the output directory ("{step}" -> step number;
+//              default <basename>_restart.hmbr); read = path (continue from it; relative to
+//              the case file; --restart overrides it)
+//   [coupling]  serve the coupling.v1 protocol to a flight-mechanics client instead of running
+//              [time] steps (coupling_proto/hmb_server/coupling_server.h: the client's aircraft state moves the
+//              grid; needs mode = dual, [reference], no [motion], no steps):
+//              endpoint (tcp://127.0.0.1:*); aircraft_hash (must equal the client's);
+//              grid_origin_e_m = [..] (origin of the z-up grid frame G in E, NED; default 0);
+//              hello_timeout_s (60). Prints "LISTENING <endpoint>" once bound.
+//   [coupling.component.<name>]  wall_family = <no-slip wall family> (one per component)
+//
+// Output in [output] directory:
+//   <basename>.vtm (+ <basename>_<step>.vtm every vtk_every steps): VTK multi-block, cell data
+//     density_nd, velocity_nd, pressure_nd, mach_number (+ SI arrays with [reference]);
+//   <basename>_probes.csv (with [probe.*]), <basename>_loads.csv (with [loads.*]): one line
+//     per step, columns named with their units, the frame stated in the header;
+//   restart files (with [restart]): the exact state (fields, step count, dt of the last step,
+//     time, pseudo-CFL, ALE state), partition-independent: a run continued from one, on any
+//     number of ranks, reproduces the uninterrupted run (bitwise for the same number of ranks;
+//     explicit mode on any number). A continued run's CSV files hold the steps after the
+//     restart.
+//
+// Every error is an common::InputError whose message names the file, the line, the section, the
+// key, the value and what was expected (unknown keys: "did you mean"); grid problems
+// (negative volumes, unmatched faces, missing boundary conditions) name the case file and the
+// grid key as well as the block, face and cell.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/hmb_nondim.h"
+#include "hmb/grid/multiblock_grid.h"
+#include "hmb/solver/flow_solver.h"
+
+namespace hmb::run {
+
+enum class TimeMode { kSteady, kDual, kExplicit };
+
+/// A probe point, fixed in the grid (it moves with a moving grid), non-dimensional position.
+struct ProbeCase {
+  std::string name;
+  Eigen::Vector3d position_nd{Eigen::Vector3d::Zero()};
+};
+
+/// Loads integrated over the no-slip wall faces of one family.
+struct LoadsCase {
+  std::string family;
+  /// Moment reference point at t = 0 (moves with the grid) [-].
+  Eigen::Vector3d moment_centre_nd{Eigen::Vector3d::Zero()};
+  double reference_area_nd{1.0};    ///< A_ref / L_ref^2 of the coefficients [-].
+  double reference_length_nd{1.0};  ///< l_ref / L_ref of the moment coefficients [-].
+};
+
+/// Rigid grid motion in the earth-fixed frame G (seed Section 2.4): node x0 (at t = 0) moves to
+///   x(t) = c0 + v t + Rot(w t) (x0 - c0),
+/// Rot(w t) the rotation by |w| t about w / |w|; the grid velocity is v + w x (x - c0 - v t).
+struct MotionCase {
+  bool enabled{false};
+  Eigen::Vector3d velocity_nd{Eigen::Vector3d::Zero()};       ///< v / V_ref [-].
+  Eigen::Vector3d rotation_rate_nd{Eigen::Vector3d::Zero()};  ///< w L_ref / V_ref [-].
+  Eigen::Vector3d centre_nd{Eigen::Vector3d::Zero()};         ///< c0 / L_ref [-].
+
+  Eigen::Vector3d Position(double t_nd, const Eigen::Vector3d& x0_nd) const;
+  Eigen::Vector3d Velocity(double t_nd, const Eigen::Vector3d& x_nd) const;
+};
+
+/// One component of the coupling handshake: its loads are those on the no-slip walls of a family.
+struct CouplingComponentCase {
+  std::string name;         ///< Component name of the handshake, e.g. "fuselage".
+  std::string wall_family;  ///< No-slip wall family of the grid.
+};
+
+/// [coupling]: the program serves the coupling.v1 protocol (coupling_proto/README.md) instead
+/// of stepping on its own; the client's aircraft state moves the grid (coupling_proto/hmb_server/coupling_server.h).
+struct CouplingCase {
+  bool enabled{false};
+  std::string endpoint{"tcp://127.0.0.1:*"};  ///< Bind address of rank 0.
+  std::string aircraft_hash;                  ///< Must equal the client's.
+  Eigen::Vector3d grid_origin_e_m{Eigen::Vector3d::Zero()};  ///< Origin of the z-up G in E [m].
+  double hello_timeout_s{60.0};
+  std::vector<CouplingComponentCase> components;
+};
+
+struct RestartCase {
+  int write_every{0};        ///< Write every N steps (and at the end); 0: only at the end.
+  bool write{false};         ///< [restart] write_every or file given.
+  std::string file;          ///< In the output directory; "{step}" -> the step number.
+  std::optional<std::string> read;  ///< Continue from this file.
+};
+
+struct Case {
+  std::string path;  ///< The case file.
+  grid::MultiBlockGrid grid;
+  std::string grid_description;
+  solver::SolverConfig config;
+  double mach{0.0};
+  double reynolds{0.0};
+  /// Initial velocity (default: the free stream); e.g. a slightly inclined start to trigger
+  /// vortex shedding early.
+  Eigen::Vector3d initial_velocity_nd{Eigen::Vector3d::Zero()};
+  TimeMode mode{TimeMode::kSteady};
+  std::string mode_name;
+  int steps{100};  ///< Last step number (a continued run goes on up to it).
+  double dt_nd{0.0};
+  int inner_iterations{20};
+  double inner_tol{1e-3};
+  double residual_drop{1e-8};
+  double explicit_cfl{0.8};
+  std::string out_dir{"."};
+  std::string basename{"hmb"};
+  int vtk_every{0};
+  std::vector<ProbeCase> probes;
+  std::vector<LoadsCase> loads;
+  MotionCase motion;
+  /// Given by [reference]: SI values of the non-dimensional ones (seed Table 2 columns).
+  std::optional<common::HmbReference> reference;
+  std::string reference_kind;  ///< "earth_fixed", "wind_tunnel" or "generic".
+  RestartCase restart;
+  CouplingCase coupling;
+};
+
+/// Reads and validates a case file. Throws common::InputError (see the file comment).
+Case ReadCase(const std::string& path);
+
+}  // namespace hmb::run

@@ -1,0 +1,139 @@
+#include "hmb/run/case_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "hmb/run/outputs.h"
+
+namespace hmb::run {
+namespace {
+
+int RankOf(MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank;
+}
+int SizeOf(MPI_Comm comm) {
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  return size;
+}
+
+}  // namespace
+
+CaseRun::CaseRun(const Case& c, MPI_Comm comm)
+    : c_(c),
+      comm_(comm),
+      rank_(RankOf(comm)),
+      size_(SizeOf(comm)),
+      part_(parallel::PartitionGrid(c.grid, size_)),
+      solver_(std::make_unique<solver::FlowSolver>(part_.grid, part_.distribution, comm_, c.config)),
+      t_nodes_(std::make_shared<double>(0.0)) {
+  solver::FlowSolver& s = *solver_;
+  // Earth-fixed frame (seed Sec. 2.4): the grid moves rigidly; t_nodes is the time of the
+  // solver's current node positions (t^{n+1} during a step), for the wall velocities.
+  auto t_nodes = t_nodes_;
+  if (c.motion.enabled) {
+    const grid::MultiBlockGrid& g0 = part_.grid;
+    const MotionCase mo = c.motion;
+    s.SetGridMotion([&g0, mo](double t, int b, std::vector<solver::Vec3>& nodes) {
+      const auto& x0 = g0.block(b).nodes();
+      for (std::size_t n = 0; n < nodes.size(); ++n) nodes[n] = mo.Position(t, x0[n]);
+    });
+    s.SetWallVelocityField([mo, t_nodes](int, const solver::Vec3& x) { return mo.Velocity(*t_nodes, x); });
+  }
+  solver::Primitive q0 = c.config.freestream;
+  q0.u = c.initial_velocity_nd;
+  s.Initialise([q0](int, const solver::Vec3&) { return q0; });
+}
+
+common::ExitCode CaseRun::RunSteps() {
+  // The program's loop as it was in apps/hmb/hmb_main.cc, on the members.
+  const Case& c = c_;
+  solver::FlowSolver& s = *solver_;
+  const parallel::PartitionResult& part = part_;
+  const MPI_Comm comm = comm_;
+  const int rank = rank_, size = size_;
+  const std::shared_ptr<double>& t_nodes = t_nodes_;
+  ProgramRestartState prog;
+  if (c.restart.read) {
+    prog = ReadRestartFile(*c.restart.read, c, s, part.grid, part.distribution, comm);
+    *t_nodes = s.time();
+  }
+  if (rank == 0) {
+    std::printf("hmb: %s: %s, %lld cells, %d blocks, %d ranks (%s)\n", c.path.c_str(),
+                c.grid_description.c_str(), static_cast<long long>(s.global_cells()),
+                part.grid.num_blocks(), size, part.report.ToString().c_str());
+    std::printf("hmb: mode %s, Mach %g, Re %g%s\n", c.mode_name.c_str(), c.mach, c.reynolds,
+                c.motion.enabled ? ", moving grid (earth-fixed frame)" : "");
+    if (c.reference)
+      std::printf("hmb: reference (%s, seed Table 2): L_ref %g m, V_ref %g m/s, rho_ref %g kg/m^3, "
+                  "t_ref %g s, F_ref %g N\n",
+                  c.reference_kind.c_str(), c.reference->length, c.reference->velocity,
+                  c.reference->density, c.reference->time(), c.reference->force());
+    if (c.restart.read)
+      std::printf("hmb: continuing from %s at step %d, t_nd %.17g\n", c.restart.read->c_str(),
+                  prog.step, s.time());
+    std::fflush(stdout);
+  }
+  std::unique_ptr<ProbeCsv> probes;
+  std::unique_ptr<LoadsCsv> loads;
+  if (!c.probes.empty()) probes = std::make_unique<ProbeCsv>(c, part.grid, part.distribution, comm);
+  if (!c.loads.empty()) loads = std::make_unique<LoadsCsv>(c, comm);
+  int last_restart = -1;
+  auto write_restart = [&](int step) {
+    prog.step = step;
+    const std::string p = WriteRestartFile(c, s, part.grid, part.distribution, comm, prog);
+    last_restart = step;
+    if (rank == 0) std::printf("hmb: restart file %s (step %d)\n", p.c_str(), step);
+  };
+  int step = prog.step;
+  while (step < c.steps) {
+    ++step;
+    const auto t0 = std::chrono::steady_clock::now();
+    solver::IterationReport r;
+    if (c.mode == TimeMode::kSteady) {
+      r = s.SteadyIteration();
+    } else if (c.mode == TimeMode::kDual) {
+      *t_nodes = s.time() + c.dt_nd;  // the time DualTimeStep moves the grid to
+      r = s.DualTimeStep(c.dt_nd, c.inner_iterations, c.inner_tol);
+    } else {
+      s.ExplicitStep(std::min(c.dt_nd, s.CalcExplicitTimeStep(c.explicit_cfl)));
+      s.CalcResidual();
+      r.residual_l2 = s.ResidualNorm();
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (step == 1) prog.residual_first = r.residual_l2;
+    if (probes) probes->Record(step, s);
+    if (loads) loads->Record(step, s);
+    if (rank == 0) {
+      const double r0 = prog.residual_first;
+      std::printf("step %6d  t_nd %.6e  res %.4e  drop %.3e  inner %3d  linear %4d%s  %.3f s",
+                  step, s.time(), r.residual_l2, r0 > 0 ? r.residual_l2 / r0 : 0.0,
+                  r.inner_iterations, r.linear_iterations,
+                  r.linear_converged || c.mode == TimeMode::kExplicit ? "" : "*", wall);
+      if (loads)
+        std::printf("  F_nd(%s) %.5e %.5e %.5e", c.loads[0].family.c_str(), loads->first_force_nd().x(),
+                    loads->first_force_nd().y(), loads->first_force_nd().z());
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+    if (c.vtk_every > 0 && step % c.vtk_every == 0)
+      WriteFlowVtk(s, c, part.grid, part.distribution, comm, c.basename + "_" + std::to_string(step));
+    if (c.restart.write && c.restart.write_every > 0 && step % c.restart.write_every == 0)
+      write_restart(step);
+    if (c.mode == TimeMode::kSteady && step > 1 &&
+        r.residual_l2 < c.residual_drop * prog.residual_first) {
+      if (rank == 0) std::printf("hmb: residual dropped by %g: converged\n", c.residual_drop);
+      break;
+    }
+  }
+  if (c.restart.write && last_restart != step) write_restart(step);
+  WriteFlowVtk(s, c, part.grid, part.distribution, comm, c.basename);
+  if (rank == 0) std::printf("hmb: done, step %d, output in %s\n", step, c.out_dir.c_str());
+  return common::ExitCode::kSuccess;
+}
+
+}  // namespace hmb::run
