@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "apps/cli/cli.h"
@@ -69,13 +71,19 @@ struct Options {
 
 /// The server child, in its own process group (Ctrl-C reaches only us; we shut it down): on
 /// leaving, it gets 5 s to end by itself (after the session's Shutdown or Abort), then SIGTERM.
+/// After its LISTENING line, its stdout (e.g. hmb's progress line per step) is forwarded to
+/// our stderr as "[server] ..." lines, so that a full pipe never stalls it.
 class ServerProcess {
  public:
   explicit ServerProcess(const std::vector<std::string>& argv) : process_(MakeOptions(argv)) {
     std::fprintf(stderr, "coupled_run: server pid %d: %s\n", static_cast<int>(process_.pid()),
                  argv[0].c_str());
   }
-  ~ServerProcess() { process_.WaitOrTerminate(5.0); }
+  ~ServerProcess() {
+    process_.WaitOrTerminate(5.0);
+    stop_forwarding_ = true;
+    if (forwarding_.joinable()) forwarding_.join();
+  }
 
   /// The endpoint of the server's "LISTENING <endpoint>" line (earlier lines are skipped).
   std::string WaitListening(double timeout_s) {
@@ -84,7 +92,10 @@ class ServerProcess {
       const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
       if (left <= 0) break;
       const auto line = process_.ReadLine(std::min(left, 0.2));
-      if (line && line->rfind("LISTENING ", 0) == 0) return line->substr(10);
+      if (line && line->rfind("LISTENING ", 0) == 0) {
+        StartForwarding();
+        return line->substr(10);
+      }
     }
     if (g_signal)
       throw Interrupted("coupled_run: interrupted by signal " + std::to_string(g_signal) +
@@ -104,7 +115,19 @@ class ServerProcess {
     o.new_process_group = true;
     return o;
   }
+  void StartForwarding() {
+    forwarding_ = std::thread([this] {
+      // Only this thread reads the pipe from now on (Process::Wait touches other members).
+      while (!stop_forwarding_) {
+        const auto line = process_.ReadLine(0.2);
+        if (line) std::fprintf(stderr, "[server] %s\n", line->c_str());
+        else if (process_.at_end_of_output()) break;
+      }
+    });
+  }
   common::Process process_;
+  std::thread forwarding_;
+  std::atomic<bool> stop_forwarding_{false};
 };
 
 std::string Hex(double v) {

@@ -1,4 +1,4 @@
-// The hmb CFD program as the server of the coupling protocol (apps/hmb/coupling_server.h),
+// The hmb CFD program as the server of the coupling protocol (hmb_server/coupling_server.h, library hmb_coupling),
 // under mpirun with 2 ranks: a client flies a body that translates and yaws through still air;
 // the loads hmb returns over the wire equal those of the standalone hmb program moving the same
 // grid with its own [motion] (two independent paths to the grid motion: Euler angles and frame
