@@ -8,6 +8,7 @@ add_library(common STATIC
   csv_writer.cc
   file_io.cc
   plot.cc
+  process.cc
   text.cc)
 add_library(common::common ALIAS common)
 find_package(tomlplusplus 3 REQUIRED)  # Debian libtomlplusplus-dev: the TOML parser under config_file
