@@ -17,5 +17,6 @@ target_compile_features(common PUBLIC cxx_std_20)
 set_target_properties(common PROPERTIES EXPORT_NAME common OUTPUT_NAME skdi_common)
 
 # find_package(skdi_common) -> common::common (the hfm, hmb and coupling packages find it).
+# find_dependency(Eigen3) comes from the link interface (cmake/SkdiPackage.cmake).
 skdi_install_package(NAME skdi_common NAMESPACE common TARGETS common
-  HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR} DEPENDENCIES "Eigen3 3.4 NO_MODULE")
+  HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR})

@@ -46,3 +46,24 @@ endif()
 # Benchmark (prints figures; not a test).
 add_executable(coupling_bench bench/coupling_bench.cc)
 target_link_libraries(coupling_bench PRIVATE coupling skdi_warnings)
+
+# ---- install and CMake package export (issue 9, Export) ----
+# find_package(coupling) -> coupling::coupling and coupling::coupling_messages (the generated
+# Protobuf code). Headers: coupling/*.h and the generated coupling/v1/*.pb.h both go to
+# include/coupling/; the .proto files (the public protocol, for other CFD codes) to
+# share/coupling/proto/coupling/v1/ (protoc -I share/coupling/proto keeps their imports).
+# find_dependency() lines (hfm, skdi_common, Protobuf, cppzmq, Threads, ...) are derived from
+# the targets' link interfaces (cmake/SkdiPackage.cmake): another library joins the package
+# with one TARGETS entry (and a HEADER_DIRS entry for its headers). Keep this block last.
+target_include_directories(coupling PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(coupling_messages PUBLIC
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+skdi_install_package(NAME coupling NAMESPACE coupling
+  TARGETS
+    coupling
+    coupling_messages
+  HEADER_DIRS
+    ${CMAKE_CURRENT_SOURCE_DIR}/coupling
+    ${coupling_gen_dir}/coupling)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/proto/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/coupling/proto FILES_MATCHING PATTERN "*.proto")

@@ -15,6 +15,6 @@ foreach(module core io atmosphere aero inflow dynamics rotor airframe loads vehi
 endforeach()
 
 # ---- install and CMake package export: find_package(hfm) -> hfm::hfm ----
-skdi_install_package(NAME hfm NAMESPACE hfm TARGETS hfm HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPENDENCIES "skdi_common 0.1" "Eigen3 3.4 NO_MODULE")
+# find_dependency(skdi_common) and (Eigen3) come from the link interface (cmake/SkdiPackage.cmake).
+skdi_install_package(NAME hfm NAMESPACE hfm TARGETS hfm HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hfm)

@@ -15,3 +15,12 @@ foreach(module grid parallel io numerics solver)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# ---- install and CMake package export: find_package(hmb) -> hmb::hmb (issue 9, Export) ----
+# Headers go to include/hmb/; find_dependency(skdi_common), (MPI COMPONENTS CXX) and (Eigen3)
+# are derived from hmb's link interface (cmake/SkdiPackage.cmake). Keep this block last.
+skdi_install_package(NAME hmb NAMESPACE hmb
+  TARGETS
+    hmb
+  HEADER_DIRS
+    ${CMAKE_CURRENT_SOURCE_DIR})
