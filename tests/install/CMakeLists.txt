@@ -35,6 +35,7 @@ function(skdi_add_install_test package name)
       -DEXPECT_FILES=${expect_files}
       -DGENERATOR=${CMAKE_GENERATOR}
       -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
       -DEIGEN_DIR=${Eigen3_DIR}
       -P ${install_test_script})
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 900 LABELS install RUN_SERIAL TRUE

@@ -9,6 +9,7 @@
 #    EXPECT_OUTPUT (a regex). List arguments (EXPECT_FILES, RUN_COMMAND) are '|'-separated.
 # Stops at the first failing step with its output; nothing is worked around, so a broken
 # package export shows here.
+cmake_minimum_required(VERSION 3.25)  # policies (IN_LIST)
 foreach(var MODE BUILD_DIR WORK_DIR)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "run_install_test.cmake: ${var} is not set")
@@ -58,13 +59,18 @@ endforeach()
 
 set(example_build ${WORK_DIR}/${PACKAGE}-example-build)
 file(REMOVE_RECURSE ${example_build})
+# The build's compiler launcher (ccache) if any: a rerun then recompiles only what changed.
+set(launcher_arg "")
+if(DEFINED CXX_COMPILER_LAUNCHER AND NOT CXX_COMPILER_LAUNCHER STREQUAL "")
+  set(launcher_arg -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER})
+endif()
 set(eigen_arg "")
 if(DEFINED EIGEN_DIR AND NOT EIGEN_DIR STREQUAL "")
   set(eigen_arg -DEigen3_DIR=${EIGEN_DIR})
 endif()
 run_step("configure example" ${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${example_build}
   -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
-  -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${eigen_arg}
+  -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${eigen_arg} ${launcher_arg}
   -DSKDI_CHECK_INSTALLED_HEADERS=ON)
 # The project's packages (the one asked for and those it finds) must come from the fresh
 # prefix, not from a copy installed elsewhere.
