@@ -3,7 +3,11 @@
 # CMakeLists.txt; the folder is the namespace (hfm/rotor -> hfm::rotor).
 add_library(hfm STATIC)
 add_library(hfm::hfm ALIAS hfm)
-target_link_libraries(hfm PUBLIC common Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:skdi_warnings>)
+# nlohmann_json (header-only) reads and writes the JSON files; private, but a static hfm still
+# names it in its link interface, so the package config finds it too.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(hfm PUBLIC common Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:skdi_warnings>)
 target_include_directories(hfm PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -16,5 +20,5 @@ endforeach()
 
 # ---- install and CMake package export: find_package(hfm) -> hfm::hfm ----
 skdi_install_package(NAME hfm NAMESPACE hfm TARGETS hfm HEADER_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
-  DEPENDENCIES "skdi_common 0.1" "Eigen3 3.4 NO_MODULE")
+  DEPENDENCIES "skdi_common 0.1" "Eigen3 3.4 NO_MODULE" "nlohmann_json 3")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hfm)

@@ -1,8 +1,9 @@
 # hfm::control: CARE/LQR, gain scheduling, PI augmentation, blade-passage filter, inverse
-# simulation, trajectories, ADS-33E-PRF checks (seed Section 3.2, 5.2).
+# simulation, trajectories, ADS-33E-PRF checks, the LQR result file (seed Section 3.2, 5.2).
 target_sources(hfm PRIVATE
   care.cc
   lqr.cc
+  lqr_file.cc
   inverse_simulation.cc
   pi_augmentation.cc
   trajectory.cc

@@ -14,7 +14,7 @@
 
 #include "common/error.h"
 #include "common/file_io.h"
-#include "hfm/io/json.h"
+#include "hfm/linear/json_support.h"
 
 namespace hfm::linear {
 namespace {
@@ -175,7 +175,7 @@ Mode Classify(const LinearModel& model, std::complex<double> lambda,
     else mode.kind = ModeKind::kNeutral;
     return mode;
   }
-  const bool oscillatory = std::abs(lambda.imag()) > 1e-9 * mag;
+  const bool oscillatory = !IsRealRoot(lambda);
   const double lon = c[kU] + c[kW] + c[kQ] + c[kTheta];
   const double lat = c[kV] + c[kP] + c[kR] + c[kPhi] + c[kPsi];
   auto largest = [&](std::initializer_list<int> ks) {
@@ -214,6 +214,27 @@ Mode Classify(const LinearModel& model, std::complex<double> lambda,
 
 }  // namespace
 
+bool IsRealRoot(std::complex<double> lambda) {
+  return std::abs(lambda.imag()) <= kRealRootTolerance * std::abs(lambda);
+}
+
+std::vector<std::complex<double>> CollapseConjugatePairs(const Eigen::VectorXcd& eigenvalues) {
+  std::vector<std::complex<double>> out;
+  for (const std::complex<double>& lambda : eigenvalues) {
+    if (IsRealRoot(lambda)) out.emplace_back(lambda.real(), 0.0);
+    else if (lambda.imag() > 0) out.push_back(lambda);
+  }
+  return out;
+}
+
+std::string FormatEigenvalue(std::complex<double> lambda, int significant_digits) {
+  std::ostringstream os;
+  os << std::setprecision(significant_digits) << lambda.real();
+  if (!IsRealRoot(lambda))
+    os << " +- " << std::setprecision(significant_digits) << std::abs(lambda.imag()) << "i";
+  return os.str();
+}
+
 std::vector<Mode> CalcModes(const LinearModel& model) {
   std::array<std::optional<int>, kNumRb> idx;
   for (int k = 0; k < kNumRb; ++k) {
@@ -229,12 +250,17 @@ std::vector<Mode> CalcModes(const LinearModel& model) {
     if (auto i = model.states().Find(name)) position_idx.push_back(*i);
   double v_ref = 10.0;
   if (auto V = model.trim().FindFlightCondition("forward_speed")) v_ref = std::max(v_ref, std::abs(*V));
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXd> es(model.A());
+  // The real eigensolver (real Schur form) returns real roots with Im exactly 0 and complex
+  // roots as exact conjugate pairs; IsRealRoot also takes a pair with a negligible Im as two
+  // real roots (a numerically double real root), so no root is lost.
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(model.A());
   std::vector<Mode> modes;
   const auto& ev = es.eigenvalues();
   for (Eigen::Index k = 0; k < ev.size(); ++k) {
-    if (ev(k).imag() < 0) continue;  // keep one of each conjugate pair
-    modes.push_back(Classify(model, ev(k), es.eigenvectors().col(k), idx, position_idx, v_ref));
+    std::complex<double> lambda = ev(k);
+    if (IsRealRoot(lambda)) lambda = lambda.real();
+    else if (lambda.imag() < 0) continue;  // keep one of each conjugate pair
+    modes.push_back(Classify(model, lambda, es.eigenvectors().col(k), idx, position_idx, v_ref));
   }
   std::stable_sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) {
     return a.natural_frequency < b.natural_frequency;
@@ -247,10 +273,7 @@ std::string FormatModes(const LinearModel& model, const std::vector<Mode>& modes
   os << std::setw(26) << "eigenvalue [1/s]" << std::setw(12) << "omega_n" << std::setw(10)
      << "zeta" << std::setw(12) << "t_1/2|t_2" << "  mode (dominant states)\n";
   for (const auto& m : modes) {
-    std::ostringstream ev;
-    ev << std::setprecision(5) << m.eigenvalue.real();
-    if (m.eigenvalue.imag() != 0) ev << " +- " << std::setprecision(5) << m.eigenvalue.imag() << "i";
-    os << std::setw(26) << ev.str() << std::setw(12) << std::setprecision(4)
+    os << std::setw(26) << FormatEigenvalue(m.eigenvalue) << std::setw(12) << std::setprecision(4)
        << m.natural_frequency << std::setw(10) << std::setprecision(3) << m.damping_ratio
        << std::setw(12) << std::setprecision(4) << m.time_to_half_or_double << "  "
        << ModeKindName(m.kind)
@@ -272,168 +295,101 @@ std::string FormatModes(const LinearModel& model, const std::vector<Mode>& modes
 }  // namespace hfm::linear
 
 // ---------------------------------------------------------------------------------------
-// JSON files.
+// JSON files (nlohmann::json through json_support.h).
 
 namespace hfm::linear {
 namespace {
 
-using io::JsonValue;
+using json_support::Json;
 
-[[noreturn]] void Fail(const JsonValue& at, const std::string& message) {
-  throw common::InputError(at.Where() + ": " + message);
-}
+constexpr const char* kFormat = "hfm-linear-model";
+constexpr int kVersion = 1;
 
-void CheckKeys(const JsonValue& obj, const std::vector<std::string>& allowed,
-               const std::string& what) {
-  if (!obj.is_object()) Fail(obj, what + " must be a JSON object");
-  for (const auto& m : obj.AsObject()) {
-    bool ok = false;
-    for (const auto& a : allowed) ok = ok || a == m.key;
-    if (!ok) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
-      Fail(m.value, "unknown key \"" + m.key + "\" in " + what + " (allowed: " + list + ")");
-    }
-  }
-}
-
-VectorLayout ReadLayout(const JsonValue& root, const char* key) {
-  const JsonValue& list = root.At(key);
-  if (!list.is_array()) Fail(list, std::string("\"") + key + "\" must be an array of {\"name\", \"unit\"}");
-  VectorLayout layout;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const JsonValue& e = list.At(i);
-    CheckKeys(e, {"name", "unit", "description"}, std::string("\"") + key + "\" entry");
-    const std::string& name = e.At("name").AsString();
-    if (name.empty()) Fail(e, std::string("\"") + key + "\" entry " + std::to_string(i) + " has an empty name");
-    if (layout.Find(name)) Fail(e, std::string("\"") + key + "\": name \"" + name + "\" appears twice");
-    const std::string desc = e.Has("description") ? e.At("description").AsString() : "";
-    layout.Add(name, e.At("unit").AsString(), desc);
-  }
-  return layout;
-}
-
-Eigen::MatrixXd ReadMatrix(const JsonValue& root, const char* key, int rows, int cols,
-                           const char* row_what, const char* col_what) {
-  const JsonValue& v = root.At(key);
-  if (!v.is_array()) Fail(v, std::string("\"") + key + "\" must be an array of rows");
-  // [] is accepted for a matrix with no rows or no columns.
-  if (v.size() == 0 && (rows == 0 || cols == 0)) return Eigen::MatrixXd::Zero(rows, cols);
-  if (static_cast<int>(v.size()) != rows)
-    Fail(v, std::string("\"") + key + "\" has " + std::to_string(v.size()) + " rows, expected " +
-                std::to_string(rows) + " (one per " + row_what + ")");
-  for (size_t i = 0; i < v.size(); ++i) {
-    const JsonValue& row = v.At(i);
-    if (!row.is_array()) Fail(row, std::string("\"") + key + "\" row " + std::to_string(i) + " must be an array");
-    if (static_cast<int>(row.size()) != cols)
-      Fail(row, std::string("\"") + key + "\" row " + std::to_string(i) + " has " +
-                    std::to_string(row.size()) + " columns, expected " + std::to_string(cols) +
-                    " (one per " + col_what + ")");
-  }
-  return v.AsMatrix(rows, cols);
-}
-
-Eigen::VectorXd ReadVector(const JsonValue& obj, const char* key, int size, const char* what) {
-  const JsonValue& v = obj.At(key);
-  if (!v.is_array()) Fail(v, std::string("\"") + key + "\" must be an array of numbers");
-  if (static_cast<int>(v.size()) != size)
-    Fail(v, std::string("\"") + key + "\" has " + std::to_string(v.size()) + " entries, expected " +
-                std::to_string(size) + " (one per " + what + ")");
-  return v.AsVector(size);
-}
-
-JsonValue LayoutJson(const VectorLayout& layout) {
-  JsonValue list = JsonValue::MakeArray();
-  for (const auto& e : layout.entries()) {
-    JsonValue o = JsonValue::MakeObject();
-    o.Set("name", e.name);
-    o.Set("unit", e.unit);
-    if (!e.description.empty()) o.Set("description", e.description);
-    list.PushBack(std::move(o));
-  }
-  return list;
-}
-
-JsonValue ToJson(const LinearModel& model) {
-  JsonValue root = JsonValue::MakeObject();
-  root.Set("format", "hfm-linear-model");
-  root.Set("version", 1);
-  if (!model.description().empty()) root.Set("description", model.description());
-  root.Set("states", LayoutJson(model.states()));
-  root.Set("controls", LayoutJson(model.controls()));
-  if (model.has_outputs()) root.Set("outputs", LayoutJson(model.outputs()));
-  root.Set("A", JsonValue::FromMatrix(model.A()));
-  root.Set("B", JsonValue::FromMatrix(model.B()));
+Json ToJson(const LinearModel& model) {
+  using json_support::LayoutJson;
+  using json_support::MatrixJson;
+  using json_support::VectorJson;
+  Json root = Json::object();
+  root["format"] = kFormat;
+  root["version"] = kVersion;
+  if (!model.description().empty()) root["description"] = model.description();
+  root["states"] = LayoutJson(model.states());
+  root["controls"] = LayoutJson(model.controls());
+  if (model.has_outputs()) root["outputs"] = LayoutJson(model.outputs());
+  root["A"] = MatrixJson(model.A(), "A");
+  root["B"] = MatrixJson(model.B(), "B");
   if (model.has_outputs()) {
-    root.Set("C", JsonValue::FromMatrix(model.C()));
-    root.Set("D", JsonValue::FromMatrix(model.D()));
+    root["C"] = MatrixJson(model.C(), "C");
+    root["D"] = MatrixJson(model.D(), "D");
   }
-  JsonValue trim = JsonValue::MakeObject();
-  trim.Set("state", JsonValue::FromVector(model.trim().state));
-  trim.Set("controls", JsonValue::FromVector(model.trim().controls));
-  if (model.has_outputs()) trim.Set("outputs", JsonValue::FromVector(model.trim().outputs));
-  JsonValue fc = JsonValue::MakeArray();
+  Json trim = Json::object();
+  trim["state"] = VectorJson(model.trim().state, "trim state");
+  trim["controls"] = VectorJson(model.trim().controls, "trim controls");
+  if (model.has_outputs()) trim["outputs"] = VectorJson(model.trim().outputs, "trim outputs");
+  Json fc = Json::array();
   for (const auto& e : model.trim().flight_condition) {
-    JsonValue o = JsonValue::MakeObject();
-    o.Set("name", e.name);
-    o.Set("unit", e.unit);
-    o.Set("value", e.value);
-    fc.PushBack(std::move(o));
+    Json o = Json::object();
+    o["name"] = e.name;
+    o["unit"] = e.unit;
+    o["value"] = e.value;
+    fc.push_back(std::move(o));
   }
-  trim.Set("flight_condition", std::move(fc));
-  root.Set("trim", std::move(trim));
+  trim["flight_condition"] = std::move(fc);
+  root["trim"] = std::move(trim);
   return root;
 }
 
 }  // namespace
 
 LinearModel ParseLinearModelJson(const std::string& text, const std::string& source_name) {
-  const JsonValue root = io::ParseJson(text, source_name);
-  CheckKeys(root, {"format", "version", "description", "states", "controls", "outputs", "A", "B",
-                   "C", "D", "trim"},
-            "the linear model");
-  const JsonValue& format = root.At("format");
-  if (!format.is_string() || format.AsString() != "hfm-linear-model")
-    Fail(format, "\"format\" must be \"hfm-linear-model\"");
-  const JsonValue& version = root.At("version");
-  if (!version.is_number() || version.AsDouble() != 1.0)
-    Fail(version, "unsupported \"version\" (this reader knows version 1)");
-  const std::string description = root.Has("description") ? root.At("description").AsString() : "";
-  VectorLayout states = ReadLayout(root, "states");
-  VectorLayout controls = ReadLayout(root, "controls");
-  if (states.size() == 0) Fail(root.At("states"), "\"states\" must not be empty");
-  const bool has_outputs = root.Has("outputs");
-  VectorLayout outputs = has_outputs ? ReadLayout(root, "outputs") : VectorLayout{};
+  const Json root = json_support::Parse(text, source_name);
+  const json_support::Reader in(source_name);
+  in.CheckKeys(root, {"format", "version", "description", "states", "controls", "outputs", "A",
+                      "B", "C", "D", "trim"},
+               "the linear model");
+  in.CheckFormat(root, kFormat, kVersion);
+  const std::string description =
+      root.contains("description") ? in.String(root, "description", "the linear model") : "";
+  VectorLayout states = in.Layout(root, "states");
+  VectorLayout controls = in.Layout(root, "controls");
+  if (states.size() == 0) in.Fail("\"states\" must not be empty");
+  const bool has_outputs = root.contains("outputs");
+  VectorLayout outputs = has_outputs ? in.Layout(root, "outputs") : VectorLayout{};
   if (!has_outputs) {
     for (const char* k : {"C", "D"})
-      if (root.Has(k))
-        Fail(root.At(k), std::string("\"") + k + "\" given without \"outputs\" naming its rows");
+      if (root.contains(k))
+        in.Fail(std::string("\"") + k + "\" given without \"outputs\" naming its rows");
   }
   const int n = states.size(), m = controls.size(), p = outputs.size();
-  Eigen::MatrixXd A = ReadMatrix(root, "A", n, n, "state", "state");
-  Eigen::MatrixXd B = ReadMatrix(root, "B", n, m, "state", "control");
+  Eigen::MatrixXd A = in.Matrix(root, "A", n, n, "states x states");
+  Eigen::MatrixXd B = in.Matrix(root, "B", n, m, "states x controls");
   Eigen::MatrixXd C, D;
   if (has_outputs) {
-    C = ReadMatrix(root, "C", p, n, "output", "state");
-    D = ReadMatrix(root, "D", p, m, "output", "control");
+    C = in.Matrix(root, "C", p, n, "outputs x states");
+    D = in.Matrix(root, "D", p, m, "outputs x controls");
   }
-  const JsonValue& tj = root.At("trim");
-  CheckKeys(tj, {"state", "controls", "outputs", "flight_condition"}, "\"trim\"");
+  const Json& tj = in.Member(root, "trim", "the linear model");
+  in.CheckKeys(tj, {"state", "controls", "outputs", "flight_condition"}, "\"trim\"");
   TrimPoint trim;
-  trim.state = ReadVector(tj, "state", n, "state");
-  trim.controls = ReadVector(tj, "controls", m, "control");
-  if (has_outputs) trim.outputs = ReadVector(tj, "outputs", p, "output");
-  else if (tj.Has("outputs")) Fail(tj.At("outputs"), "\"outputs\" given without model outputs");
-  if (tj.Has("flight_condition")) {
-    const JsonValue& fc = tj.At("flight_condition");
-    if (!fc.is_array()) Fail(fc, "\"flight_condition\" must be an array of {name, unit, value}");
+  trim.state = in.Vector(tj, "state", n, "state", "\"trim\"");
+  trim.controls = in.Vector(tj, "controls", m, "control", "\"trim\"");
+  if (has_outputs) trim.outputs = in.Vector(tj, "outputs", p, "output", "\"trim\"");
+  else if (tj.contains("outputs")) in.Fail("\"trim\": \"outputs\" given without model outputs");
+  if (tj.contains("flight_condition")) {
+    const Json& fc = tj.at("flight_condition");
+    if (!fc.is_array())
+      in.Fail("\"flight_condition\" must be an array of {name, unit, value}, got " +
+              std::string(fc.type_name()));
     for (size_t i = 0; i < fc.size(); ++i) {
-      const JsonValue& e = fc.At(i);
-      CheckKeys(e, {"name", "unit", "value"}, "\"flight_condition\" entry");
-      FlightConditionEntry entry{e.At("name").AsString(), e.At("unit").AsString(),
-                                 e.At("value").AsDouble()};
+      const Json& e = fc[i];
+      const std::string what = "\"flight_condition\" entry " + std::to_string(i);
+      in.CheckKeys(e, {"name", "unit", "value"}, what);
+      FlightConditionEntry entry{in.String(e, "name", what), in.String(e, "unit", what),
+                                 in.Number(e, "value", what)};
+      if (entry.name.empty()) in.Fail(what + " has an empty name");
       for (const auto& prev : trim.flight_condition)
-        if (prev.name == entry.name) Fail(e, "flight condition \"" + entry.name + "\" appears twice");
+        if (prev.name == entry.name)
+          in.Fail("flight condition \"" + entry.name + "\" appears twice");
       trim.flight_condition.push_back(std::move(entry));
     }
   }
@@ -449,11 +405,11 @@ LinearModel ReadLinearModelFile(const std::string& path) {
 }
 
 std::string FormatLinearModelJson(const LinearModel& model) {
-  return io::WriteJson(ToJson(model), 2) + "\n";
+  return json_support::Dump(ToJson(model));
 }
 
 void WriteLinearModelFile(const LinearModel& model, const std::string& path) {
-  io::WriteJsonFileAtomically(path, ToJson(model), 2);
+  common::WriteFileAtomically(path, FormatLinearModelJson(model));
 }
 
 }  // namespace hfm::linear

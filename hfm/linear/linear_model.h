@@ -4,8 +4,8 @@
 // unit, and the trim point (x*, u*, flight condition) it came from. Immutable; validated on
 // construction (std::invalid_argument on inconsistent sizes or non-finite entries).
 //
-// File format (JSON, read/written by ReadLinearModelFile / WriteLinearModelFile, so that
-// MATLAB's jsondecode and Python's json.load read it directly):
+// File format (JSON through nlohmann::json, read/written by ReadLinearModelFile /
+// WriteLinearModelFile, so that MATLAB's jsondecode and Python's json.load read it directly):
 //
 //   {
 //     "format": "hfm-linear-model",          // required, exactly this
@@ -28,7 +28,9 @@
 //
 // Rows of a matrix are arrays ("A"[i][j] is row i, column j). Matrices with no columns or
 // rows are written as [] (or as n empty rows). Unknown keys are errors (a typo must not be
-// ignored). Numbers must be finite.
+// ignored; "did you mean" is offered), and so are duplicate keys. Numbers must be finite
+// (1e999 is refused). Numbers are written as the shortest text that reads back as the same
+// double, so a written model reads back bitwise equal.
 #pragma once
 
 #include <complex>
@@ -120,6 +122,26 @@ class LinearModel {
 // This is a naming aid for printing, not a modal analysis: strongly coupled helicopter modes
 // (hover phugoid with roll, coupled roll/pitch) get the name of their dominant content.
 
+// Eigenvalues of a real matrix. An eigensolver returns a real root with a round-off
+// imaginary part (e.g. -0.428 + 1.6e-22i, or -1.6e-22i for its twin); such a root is taken as
+// real when |Im lambda| <= kRealRootTolerance |lambda|, and its Im is then set to exactly 0.
+// Other roots come in complex-conjugate pairs, represented by the member with Im > 0.
+
+/// Relative tolerance of IsRealRoot [-].
+inline constexpr double kRealRootTolerance = 1e-9;
+
+/// |Im lambda| <= kRealRootTolerance * |lambda| (true for lambda = 0).
+bool IsRealRoot(std::complex<double> lambda);
+
+/// The eigenvalues of a real matrix, in input order: each real root (IsRealRoot) once with
+/// Im = 0, each complex pair once as its member with Im > 0 (members with Im < 0 dropped).
+/// Real roots count once and pairs twice towards the matrix order.
+std::vector<std::complex<double>> CollapseConjugatePairs(const Eigen::VectorXcd& eigenvalues);
+
+/// "-0.428" for a real root (IsRealRoot), "-0.1 +- 0.53i" for a pair (|Im| printed), with
+/// `significant_digits` significant digits.
+std::string FormatEigenvalue(std::complex<double> lambda, int significant_digits = 5);
+
 enum class ModeKind {
   kPhugoid, kShortPeriod, kHeaveSubsidence, kPitchSubsidence, kSurgeSubsidence,
   kDutchRoll, kRollOscillation, kRollSubsidence, kYawSubsidence, kSpiral,
@@ -130,7 +152,9 @@ enum class ModeKind {
 std::string ModeKindName(ModeKind kind);
 
 struct Mode {
-  std::complex<double> eigenvalue;  ///< Im >= 0 (one entry per conjugate pair) [1/s].
+  /// Im > 0 for a complex pair (one entry per pair), Im == 0 exactly for a real root
+  /// (IsRealRoot) [1/s].
+  std::complex<double> eigenvalue;
   ModeKind kind{ModeKind::kUnidentified};
   double natural_frequency{};  ///< |lambda| [rad/s].
   double damping_ratio{};      ///< -Re(lambda)/|lambda| (1 for a real stable root) [-].
@@ -141,7 +165,8 @@ struct Mode {
   Eigen::VectorXd content;  ///< Per state (model order), scaled |v_i|^2 normalised to sum 1.
 };
 
-/// Eigenvalues of A with the heuristic names above, sorted by increasing |lambda|.
+/// Eigenvalues of A with the heuristic names above, sorted by increasing |lambda|: one mode
+/// per real root and one per complex pair, so real modes + 2 x oscillatory modes = n.
 std::vector<Mode> CalcModes(const LinearModel& model);
 
 /// A multi-line table of the modes (eigenvalue, frequency, damping, name, dominant states).
@@ -149,7 +174,8 @@ std::string FormatModes(const LinearModel& model, const std::vector<Mode>& modes
 
 // ---------------------------------------------------------------------------------------
 // Files (JSON, schema above). Errors are common::InputError naming the file, the key and what
-// was expected (e.g. "lin.json: \"A\" has 11 rows, expected 12 (one per state)").
+// was expected (e.g. "lin.json: \"A\": expected 12 x 12 (states x states), got 11 rows");
+// syntax errors give the line and column ("lin.json: line 3, column 7: syntax error ...").
 
 LinearModel ReadLinearModelFile(const std::string& path);
 LinearModel ParseLinearModelJson(const std::string& text, const std::string& source_name);

@@ -1,5 +1,6 @@
 // The LQR + PI pilot model flying the seed's landing segments (Section 5.2) with the nonlinear
-// Sea King model: tracking errors, the seed's 8 s descent limit, ADS-33E checks reported.
+// Sea King model: tracking errors, the ADS-33E-PRF desired bands for position, altitude and
+// heading, and the seed's 8 s descent limit.
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -109,8 +110,18 @@ TEST_CASE("LQR+PI autopilot flies the lateral reposition B-C with the nonlinear 
                                << MaxError(f, traj, 1) << " m, max |u - u*| "
                                << common::RadToDeg(f.max_control_change) << " deg");
   INFO(report);
-  // Tolerances of this test (not ADS-33E figures, which are not built in): the 18 m
-  // reposition tracked within 3 m laterally, 2 m along track and in height, 5 deg heading.
+  // ADS-33E-PRF Lateral reposition MTE: desired for the track, altitude and heading bands
+  // (the completion time is not rated, see ads33.h).
+  int bands = 0;
+  for (const auto& r : res) {
+    if (!ads33::IsBand(r.quantity)) continue;
+    ++bands;
+    INFO(r.name);
+    CHECK(r.rating == ads33::Rating::kDesired);
+  }
+  CHECK(bands == 3);
+  // Tighter tolerances of this test: the 18 m reposition tracked within 3 m laterally, 2 m
+  // along track and in height, 5 deg heading.
   CHECK(MaxError(f, traj, 1) < 3.0);
   CHECK(MaxError(f, traj, 0) < 2.0);
   CHECK(MaxError(f, traj, 2) < 2.0);
@@ -131,8 +142,15 @@ TEST_CASE("LQR+PI autopilot flies the 10 m descent C-D within the seed's 8 s", "
   const std::string report = ads33::FormatResults(res);
   WARN("descent:\n" << report << "max height error " << MaxError(f, traj, 2) << " m");
   INFO(report);
-  for (const auto& r : res)
-    if (r.quantity == ads33::Quantity::kCompletionTime) CHECK(r.rating == ads33::Rating::kDesired);
+  // ADS-33E-PRF Vertical maneuver MTE: desired for the longitudinal and lateral position,
+  // end-point altitude and heading bands; the seed's 8 s completion limit met.
+  int bands = 0;
+  for (const auto& r : res) {
+    INFO(r.name);
+    if (ads33::IsBand(r.quantity)) ++bands;
+    CHECK(r.rating == ads33::Rating::kDesired);
+  }
+  CHECK(bands == 4);
   CHECK(MaxError(f, traj, 2) < 2.0);
   CHECK(MaxError(f, traj, 1) < 2.0);
   CHECK(MaxError(f, traj, 0) < 2.0);

@@ -1,9 +1,15 @@
 // LinearModel: validation, and the heuristic mode names on a model built from decoupled
 // blocks whose modes are known by construction.
 #include <algorithm>
+#include <cmath>
+#include <complex>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <functional>
+#include <limits>
 #include <map>
+#include <random>
 
 #include <catch2/catch.hpp>
 
@@ -86,6 +92,9 @@ TEST_CASE("Mode identification names the modes of a model built from known block
   CHECK(count[ModeKind::kPosition] + count[ModeKind::kHeading] + count[ModeKind::kNeutral] == 4);
   // 12 eigenvalues = 2 pairs + 8 real -> 10 modes; sorted by |lambda|.
   REQUIRE(modes.size() == 10);
+  int multiplicity = 0;
+  for (const auto& m : modes) multiplicity += m.eigenvalue.imag() == 0 ? 1 : 2;
+  CHECK(multiplicity == 12);
   for (size_t k = 1; k < modes.size(); ++k)
     CHECK(modes[k].natural_frequency >= modes[k - 1].natural_frequency);
   for (const auto& m : modes) {
@@ -104,6 +113,33 @@ TEST_CASE("Mode identification names the modes of a model built from known block
       CHECK(m.time_to_half_or_double == Approx(std::log(2.0) / 3.0));
     }
   }
+}
+
+TEST_CASE("Real roots with a round-off imaginary part count once and print as real",
+          "[linear_model]") {
+  using hfm::linear::CollapseConjugatePairs;
+  using hfm::linear::FormatEigenvalue;
+  using hfm::linear::IsRealRoot;
+  using C = std::complex<double>;
+  // As a complex eigensolver returns them for a real matrix: two real roots with +-1.6e-22i
+  // (one of them negative: the old `imag() < 0` filter dropped it), one pair, one zero.
+  Eigen::VectorXcd ev(6);
+  ev << C(-0.428, 1.6e-22), C(-1.9, -1.6e-22), C(-0.1, 0.5), C(-0.1, -0.5), C(0.0, 0.0),
+      C(-2.0, 3e-9);
+  const auto roots = CollapseConjugatePairs(ev);
+  REQUIRE(roots.size() == 5);
+  CHECK(roots[0] == C(-0.428, 0.0));  // Im set to exactly 0
+  CHECK(roots[1] == C(-1.9, 0.0));
+  CHECK(roots[2] == C(-0.1, 0.5));
+  CHECK(roots[3] == C(0.0, 0.0));
+  CHECK(roots[4] == C(-2.0, 3e-9));  // 1.5e-9 |lambda|: above the tolerance, a pair
+  CHECK(IsRealRoot(C(-2.0, 1.9e-9)));
+  CHECK_FALSE(IsRealRoot(C(-2.0, 2.1e-9)));
+  CHECK(FormatEigenvalue(C(-0.428, 1.6e-22)) == "-0.428");
+  CHECK(FormatEigenvalue(C(-0.428, -1.6e-22)) == "-0.428");
+  CHECK(FormatEigenvalue(C(-0.1, 0.53)) == "-0.1 +- 0.53i");
+  CHECK(FormatEigenvalue(C(-0.1, -0.53)) == "-0.1 +- 0.53i");
+  CHECK(FormatEigenvalue(C(-0.123456789, 0.0), 3) == "-0.123");
 }
 
 TEST_CASE("LinearModel rejects inconsistent sizes with expected vs got", "[linear_model]") {
@@ -173,6 +209,15 @@ std::string Edited(const std::string& from, const std::string& to) {
   return text;
 }
 
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const common::InputError& e) {
+    return e.what();
+  }
+  return "(no common::InputError)";
+}
+
 }  // namespace
 
 TEST_CASE("Linear-model JSON round-trips exactly", "[linear_model][json]") {
@@ -186,15 +231,47 @@ TEST_CASE("Linear-model JSON round-trips exactly", "[linear_model][json]") {
     CHECK(back.D() == m.D());
     CHECK(back.trim().state == m.trim().state);
     CHECK(back.trim().controls == m.trim().controls);
+    CHECK(back.trim().outputs == m.trim().outputs);
     CHECK(back.num_outputs() == m.num_outputs());
     CHECK(back.states()[0].name == "u");
     CHECK(back.states()[0].unit == "m/s");
     CHECK(back.states()[0].description == "body x velocity");
+    CHECK(back.controls()[0].name == "theta_1s");
+    CHECK(back.controls()[0].unit == "rad");
     CHECK(back.trim().FindFlightCondition("altitude") == 30.0);
     CHECK(back.description() == "test model");
+    // Written again, the text is the same (order of keys kept, numbers identical).
+    CHECK(hfm::linear::FormatLinearModelJson(back) == text);
   }
+  // The layout: keys in schema order, matrix rows on one line, shortest round-trip numbers.
+  const std::string text = hfm::linear::FormatLinearModelJson(SmallModel(false));
+  CHECK(text.find("\"format\"") < text.find("\"version\""));
+  CHECK(text.find("\"A\"") < text.find("\"B\""));
+  CHECK_THAT(text, Contains("\"version\": 1,") && Contains("[1e-300]") &&
+                       Contains("[-0.0213, -0.03333333333333333]"));
+  // Many doubles through a file, bitwise.
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  VectorLayout s, c;
+  for (int k = 0; k < 12; ++k) s.Add("x" + std::to_string(k), "m");
+  for (int k = 0; k < 4; ++k) c.Add("u" + std::to_string(k), "rad");
+  Eigen::MatrixXd A(12, 12), B(12, 4);
+  for (double* p = A.data(); p != A.data() + A.size(); ++p)
+    *p = std::ldexp(mantissa(rng), exponent(rng) / 4);
+  for (double* p = B.data(); p != B.data() + B.size(); ++p)
+    *p = mantissa(rng) * std::pow(10.0, exponent(rng));
+  B(0, 0) = std::numeric_limits<double>::denorm_min();
+  B(1, 0) = std::numeric_limits<double>::max();
+  B(2, 0) = -0.0;
+  const LinearModel big(s, c, A, B, ZeroTrim(12, 4), "random");
   const std::string path =
       (std::filesystem::temp_directory_path() / "hfm_linear_model_test_roundtrip.json").string();
+  hfm::linear::WriteLinearModelFile(big, path);
+  const LinearModel read = hfm::linear::ReadLinearModelFile(path);
+  CHECK(std::memcmp(read.A().data(), A.data(), sizeof(double) * A.size()) == 0);
+  CHECK(std::memcmp(read.B().data(), B.data(), sizeof(double) * B.size()) == 0);
+  CHECK(std::signbit(read.B()(2, 0)));
   hfm::linear::WriteLinearModelFile(SmallModel(true), path);
   CHECK(hfm::linear::ReadLinearModelFile(path).C() == SmallModel(true).C());
   std::remove(path.c_str());
@@ -202,35 +279,87 @@ TEST_CASE("Linear-model JSON round-trips exactly", "[linear_model][json]") {
 
 TEST_CASE("Linear-model JSON: bad files are rejected by message", "[linear_model][json]") {
   using hfm::linear::ParseLinearModelJson;
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"hfm-linear-model\"", "\"other\""), "m.json"),
-                    Contains("m.json") && Contains("\"format\" must be \"hfm-linear-model\""));
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"version\": 1", "\"version\": 2"), "m.json"),
-                    Contains("unsupported \"version\""));
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"version\": 1,", ""), "m.json"),
-                    Contains("version"));
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"version\": 1,", "\"version\": 1, \"Q\": 3,"),
-                                         "m.json"),
-                    Contains("unknown key \"Q\""));
+  const auto error = [](const std::string& text) {
+    try {
+      ParseLinearModelJson(text, "m.json");
+    } catch (const common::InputError& e) {
+      return std::string(e.what());
+    }
+    FAIL("no common::InputError for:\n" << text);
+    return std::string();
+  };
+  CHECK(error(Edited("\"hfm-linear-model\"", "\"other\"")) ==
+        "m.json: \"format\" must be \"hfm-linear-model\", got \"other\"");
+  CHECK(error(Edited("\"version\": 1", "\"version\": 2")) ==
+        "m.json: unsupported \"version\" 2 (this reader knows version 1)");
+  CHECK(error(Edited("\"version\": 1,", "")) == "m.json: missing key \"version\" in the file");
+  CHECK(error(Edited("\"version\": 1,", "\"version\": 1, \"Q\": 3,")) ==
+        "m.json: unknown key \"Q\" in the linear model (allowed: \"format\", \"version\", "
+        "\"description\", \"states\", \"controls\", \"outputs\", \"A\", \"B\", \"C\", \"D\", "
+        "\"trim\")");
+  CHECK_THAT(error(Edited("\"description\"", "\"descripton\"")),
+             Contains("unknown key \"descripton\" in the linear model; did you mean "
+                      "\"description\"?"));
+  CHECK_THAT(error(Edited("\"flight_condition\"", "\"flight_conditions\"")),
+             Contains("m.json: unknown key \"flight_conditions\" in \"trim\"; did you mean "
+                      "\"flight_condition\"?"));
+  // Duplicate keys (nlohmann alone would keep the last one silently).
+  CHECK(error(Edited("\"version\": 1,", "\"version\": 1, \"version\": 1,")) ==
+        "m.json: key \"version\" appears twice in one object");
+  // Names and units of states and controls.
+  CHECK(error(Edited("\"name\": \"q\"", "\"name\": \"u\"")) ==
+        "m.json: \"states\": name \"u\" appears twice");
+  CHECK(error(Edited("\"name\": \"q\"", "\"name\": \"\"")) ==
+        "m.json: \"states\" entry 1 has an empty name");
+  CHECK(error(Edited("\"name\": \"q\", \"unit\": \"rad/s\"", "\"name\": \"q\"")) ==
+        "m.json: missing key \"unit\" in \"states\" entry 1");
+  CHECK(error(Edited("\"name\": \"theta_1s\", \"unit\": \"rad\"", "\"name\": \"theta_1s\"")) ==
+        "m.json: missing key \"unit\" in \"controls\" entry 0");
+  CHECK(error(Edited("\"unit\": \"rad\"", "\"unit\": 3")) ==
+        "m.json: \"unit\" in \"controls\" entry 0 must be a string, got number");
+  CHECK(error(Edited("\"name\": \"q\"", "\"name\": \"q\", \"units\": \"x\"")) ==
+        "m.json: unknown key \"units\" in \"states\" entry 1; did you mean \"unit\"? (allowed: "
+        "\"name\", \"unit\", \"description\")");
+  // Matrix shapes and numbers.
   const std::string text = hfm::linear::FormatLinearModelJson(SmallModel(false));
-  {
-    // Replace the whole A by a 1-row matrix.
-    const auto a0 = text.find("\"A\"");
-    const auto b0 = text.find("\"B\"");
-    std::string t = text.substr(0, a0) + "\"A\": [[0, 0]],\n  " + text.substr(b0);
-    CHECK_THROWS_WITH(ParseLinearModelJson(t, "m.json"),
-                      Contains("\"A\" has 1 rows, expected 2 (one per state)"));
-    t = text.substr(0, a0) + "\"A\": [[0, 0], [0]],\n  " + text.substr(b0);
-    CHECK_THROWS_WITH(ParseLinearModelJson(t, "m.json"),
-                      Contains("\"A\" row 1 has 1 columns, expected 2 (one per state)"));
-    t = text.substr(0, a0) + "\"A\": [[0, NaN], [0, 0]],\n  " + text.substr(b0);
-    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), common::InputError);
-    t = text.substr(0, a0) + "\"A\": [[0, 1e999], [0, 0]],\n  " + text.substr(b0);
-    CHECK_THROWS_AS(ParseLinearModelJson(t, "m.json"), common::InputError);
-  }
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"controls\": [-0.02]", "\"controls\": [-0.02, 1]"),
-                                         "m.json"),
-                    Contains("\"controls\" has 2 entries, expected 1 (one per control)"));
-  CHECK_THROWS_WITH(ParseLinearModelJson(Edited("\"name\": \"q\"", "\"name\": \"u\""), "m.json"),
-                    Contains("name \"u\" appears twice"));
-  CHECK_THROWS_AS(hfm::linear::ReadLinearModelFile("/nonexistent/model.json"), common::InputError);
+  const auto a0 = text.find("\"A\"");
+  const auto b0 = text.find("\"B\"");
+  REQUIRE(a0 != std::string::npos);
+  REQUIRE(b0 != std::string::npos);
+  const auto with_A = [&](const std::string& A) {
+    return text.substr(0, a0) + "\"A\": " + A + ",\n  " + text.substr(b0);
+  };
+  CHECK(error(with_A("[[0, 0]]")) == "m.json: \"A\": expected 2 x 2 (states x states), got 1 rows");
+  CHECK(error(with_A("[[0, 0], [0]]")) ==
+        "m.json: \"A\": expected 2 x 2 (states x states), got 1 columns in row 1");
+  CHECK(error(with_A("[[0, 0], 0]")) == "m.json: \"A\" row 1 must be an array of numbers, got number");
+  CHECK(error(with_A("[[0, \"1\"], [0, 0]]")) ==
+        "m.json: \"A\" row 0, column 1 must be a number, got string");
+  CHECK(error(with_A("[[0, 1e999], [0, 0]]")) ==
+        "m.json: number overflow parsing '1e999' (numbers must be finite doubles)");
+  CHECK(error(with_A("[[0, -1e999], [0, 0]]")) ==
+        "m.json: number overflow parsing '-1e999' (numbers must be finite doubles)");
+  CHECK(error(Edited("\"controls\": [-0.02]", "\"controls\": [-0.02, 1]")) ==
+        "m.json: \"controls\" has 2 entries, expected 1 (one per control)");
+  CHECK(error(Edited("\"state\": [10.0, 0.0]", "\"state\": [10.0, null]")) ==
+        "m.json: \"state\" entry 1 must be a number, got null");
+  CHECK(error(Edited("\"value\": 30.0", "\"value\": true")) ==
+        "m.json: \"value\" in \"flight_condition\" entry 1 must be a number, got boolean");
+  // Syntax errors: line and column from nlohmann's byte position, and nlohmann's reason.
+  const std::string nan_text = with_A("[[0, NaN], [0, 0]]");
+  const std::string nan_error = error(nan_text);
+  const size_t nan_at = nan_text.find("NaN");
+  const size_t line = 1 + static_cast<size_t>(std::count(nan_text.begin(),
+                                                          nan_text.begin() + static_cast<long>(nan_at), '\n'));
+  const size_t column = nan_at - nan_text.rfind('\n', nan_at);  // 1-based column of 'N'
+  CHECK_THAT(nan_error, Contains("m.json: line " + std::to_string(line) + ", column " +
+                                 std::to_string(column) + ": syntax error while parsing value"));
+  CHECK(error("{\n  \"format\": \"hfm-linear-model\",\n  \"version\": 1,,\n}") ==
+        "m.json: line 3, column 16: syntax error while parsing object key - unexpected ','; "
+        "expected string literal");
+  CHECK_THAT(error(text.substr(0, text.size() / 2)),
+             Contains("m.json: line ") && Contains("unexpected end of input"));
+  CHECK(error("[1, 2]") == "m.json: the linear model must be a JSON object, got array");
+  CHECK_THAT(ErrorOf([] { hfm::linear::ReadLinearModelFile("/nonexistent/model.json"); }),
+             Contains("/nonexistent/model.json"));
 }

@@ -2,7 +2,13 @@
 // the linear model against the nonlinear response to a small collective step over 1 s.
 #include <chrono>
 #include <cmath>
+#include <algorithm>
+#include <complex>
+#include <limits>
 #include <map>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
 
 #include <catch2/catch.hpp>
 
@@ -72,6 +78,48 @@ TEST_CASE("Linearised kinematic rows match the exact kinematics", "[linearize]")
   CHECK(lqr.status == hfm::control::CareStatus::kSuccess);
   CHECK(lqr.relative_residual < 1e-9);
   CHECK(lqr.closed_loop_eigenvalues.real().maxCoeff() < 0);
+}
+
+TEST_CASE("All 12 eigenvalues of the Sea King at 10 m/s appear, real roots printed as real",
+          "[linearize]") {
+  REQUIRE(Trimmed(10.0).converged);
+  const auto& m = Linearised(10.0);
+  const auto modes = hfm::linear::CalcModes(m);
+  const std::string table = hfm::linear::FormatModes(m, modes);
+  INFO(table);
+  // Real roots count once, complex pairs twice.
+  int multiplicity = 0, real_roots = 0;
+  for (const auto& mode : modes) {
+    if (mode.eigenvalue.imag() == 0) {
+      ++multiplicity;
+      ++real_roots;
+    } else {
+      CHECK(mode.eigenvalue.imag() > 0);
+      multiplicity += 2;
+    }
+  }
+  CHECK(multiplicity == 12);
+  // The same roots as a complex eigensolver gives, none lost and each of the n found.
+  const Eigen::VectorXcd all = Eigen::ComplexEigenSolver<Eigen::MatrixXd>(m.A()).eigenvalues();
+  for (Eigen::Index k = 0; k < all.size(); ++k) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& mode : modes)
+      nearest = std::min({nearest, std::abs(all(k) - mode.eigenvalue),
+                          std::abs(all(k) - std::conj(mode.eigenvalue))});
+    CHECK(nearest < 1e-8 * std::max(1.0, std::abs(all(k))));
+  }
+  // One table line per mode; real roots without an imaginary part, pairs with "+-".
+  std::istringstream lines(table);
+  std::string line;
+  std::getline(lines, line);  // header
+  int printed = 0, printed_pairs = 0;
+  while (std::getline(lines, line)) {
+    ++printed;
+    if (line.find("+-") != std::string::npos) ++printed_pairs;
+  }
+  CHECK(printed == static_cast<int>(modes.size()));
+  CHECK(printed_pairs == static_cast<int>(modes.size()) - real_roots);
+  CHECK(real_roots >= 2);
 }
 
 TEST_CASE("Linear model predicts the nonlinear response to a small collective step over 1 s",
