@@ -121,7 +121,7 @@ MteSpec MakeDescentSpec() {
            FeetToMetres(6), kVerticalManeuverSource),
       Band("heading", Quantity::kHeadingError, DegToRad(5), DegToRad(10),
            kVerticalManeuverSource),
-      {"completion time (seed)", Quantity::kCompletionTime, 8.0, 8.0,
+      {"completion time", Quantity::kCompletionTime, 8.0, 8.0,
        "seed paper Section 5.2: the descent 'should be completed in under eight seconds' "
        "(not an ADS-33E figure; the standard's 13 s / 18 s are for its 25 ft manoeuvre)"},
   };

@@ -1,7 +1,8 @@
 // Internal helpers for the project's JSON files (the linear-model file, hfm/linear, and the
 // LQR result file, hfm/control/lqr_file): nlohmann::json underneath, with the project's rules
-// on top. Not part of libhfm's API: nlohmann_json is a private dependency of hfm, and only
-// hfm's own .cc files include this header.
+// on top. Not part of libhfm's API: nlohmann_json is a private dependency of hfm, only hfm's
+// own .cc files include this header, and no other hfm header includes it (it is installed
+// with the others and compiles on its own where nlohmann_json is installed).
 //
 // Rules shared by every reader:
 //  - syntax errors: common::InputError "<source>: line L, column C: <nlohmann's reason>"

@@ -54,15 +54,21 @@ TEST_CASE("Descent check measures deviations and the completion time", "[ads33]"
   CHECK(Find(results, "heading").measured == Approx(0.02).epsilon(0.01));
   // Completion: the lagged descent is within 1 m of D when the reference, lagged by 0.5 s, is
   // 1 m short of the end: somewhat before 1 s (start) + 4 s + 0.5 s.
-  const auto& done = Find(results, "completion time (seed)");
+  const auto& done = Find(results, "completion time");
   CHECK(done.measured > 3.5);
   CHECK(done.measured < 4.5);
   CHECK(done.rating == Rating::kDesired);  // seed: within 8 s
+  // The time limit is labelled as the seed's, the bands as ADS-33E-PRF's.
+  CHECK_THAT(FormatResults(results),
+             Contains("s (desired <= 8.000 s, adequate <= 8.000 s): desired [seed paper Section "
+                      "5.2") &&
+                 Contains("heading: 1.146 deg (desired <= 5.000 deg, adequate <= 10.000 deg): "
+                          "desired [ADS-33E-PRF Section 3.11, Vertical maneuver MTE"));
   // A descent lagging by 5 s misses the seed's 8 s.
   const auto late = CheckMte(MakeDescentSpec(), ref, Fly(ref, 5.0, 0.0, 0.0), cfg.start_delay,
                              ref.end_time());
-  CHECK(Find(late, "completion time (seed)").rating == Rating::kInadequate);
-  CHECK_THAT(Find(late, "completion time (seed)").note, Contains("seed paper Section 5.2"));
+  CHECK(Find(late, "completion time").rating == Rating::kInadequate);
+  CHECK_THAT(Find(late, "completion time").note, Contains("seed paper Section 5.2"));
 }
 
 TEST_CASE("The built-in bands are the ADS-33E-PRF figures, each with its source", "[ads33]") {
@@ -84,7 +90,7 @@ TEST_CASE("The built-in bands are the ADS-33E-PRF figures, each with its source"
   CHECK(limits(des, "altitude at the end point") ==
         std::make_pair(FeetToMetres(3), FeetToMetres(6)));
   CHECK(limits(des, "heading") == std::make_pair(DegToRad(5), DegToRad(10)));
-  CHECK(limits(des, "completion time (seed)") == std::make_pair(8.0, 8.0));
+  CHECK(limits(des, "completion time") == std::make_pair(8.0, 8.0));
   const MteSpec hov = MakeHoverSpec();
   CHECK(limits(hov, "horizontal position") == std::make_pair(FeetToMetres(3), FeetToMetres(6)));
   CHECK(limits(hov, "altitude") == std::make_pair(FeetToMetres(2), FeetToMetres(4)));
