@@ -59,12 +59,19 @@ Subplot& Subplot::AddTarget(std::vector<double> x, std::vector<double> y, std::s
 
 Subplot& Subplot::SetBand(std::vector<double> x, std::vector<double> y_low,
                           std::vector<double> y_high, std::string label) {
-  band = PlotBand{std::move(x), std::move(y_low), std::move(y_high), std::move(label)};
+  bands.clear();
+  return AddBand(std::move(x), std::move(y_low), std::move(y_high), std::move(label));
+}
+
+Subplot& Subplot::AddBand(std::vector<double> x, std::vector<double> y_low,
+                          std::vector<double> y_high, std::string label, std::string color) {
+  bands.push_back(
+      {std::move(x), std::move(y_low), std::move(y_high), std::move(label), std::move(color)});
   return *this;
 }
 
 Subplot& Figure::AddSubplot(std::string title, std::string x_label, std::string y_label) {
-  subplots.push_back({std::move(title), std::move(x_label), std::move(y_label), {}, std::nullopt});
+  subplots.push_back({std::move(title), std::move(x_label), std::move(y_label), {}, {}});
   return subplots.back();
 }
 
@@ -109,8 +116,7 @@ void RenderPng(const Figure& figure, const std::string& png_path, const std::str
     if (s.series.empty()) throw std::invalid_argument("RenderPng: " + Describe(i, s) + " has no series");
     std::string items;
     auto add_item = [&](const std::string& item) { items += (items.empty() ? "" : ", \\\n     ") + item; };
-    if (s.band) {
-      const PlotBand& b = *s.band;
+    for (const PlotBand& b : s.bands) {
       const std::string what = Describe(i, s) + " band '" + b.label + "'";
       CheckSizes(b.x.size(), b.y_low.size(), what);
       CheckSizes(b.x.size(), b.y_high.size(), what);
@@ -121,7 +127,7 @@ void RenderPng(const Figure& figure, const std::string& png_path, const std::str
       data += "\n\n";
       add_item(GnuplotQuote(dat.string()) + " index " + std::to_string(block++) +
                " using 1:2:3 with filledcurves fillstyle transparent solid 0.25 noborder "
-               "linecolor rgb '#7f7f7f' title " + GnuplotQuote(b.label));
+               "linecolor rgb " + GnuplotQuote(b.color) + " title " + GnuplotQuote(b.label));
     }
     int line_number = 0;
     for (const PlotSeries& p : s.series) {

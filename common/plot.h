@@ -9,6 +9,7 @@
 //   u.AddSeries(t, u_sim, "simulation");
 //   u.AddTarget(t, u_cmd, "command");            // dashed
 //   u.SetBand(t, u_lo, u_hi, "tolerance");       // shaded
+//   u.AddBand(t, u_lo2, u_hi2, "adequate", "#ff7f0e");  // another band, drawn after
 //   RenderPng(fig, "out/landing.png");
 //
 // Subplots are stacked one per row (cols = 1) or laid out on a rows x cols grid, filled row by
@@ -35,6 +36,7 @@ struct PlotBand {
   std::vector<double> y_low;
   std::vector<double> y_high;
   std::string label;
+  std::string color = "#7f7f7f";  ///< gnuplot rgb colour; filled 25 % opaque.
 };
 
 struct Subplot {
@@ -42,13 +44,17 @@ struct Subplot {
   std::string x_label;  ///< With its unit, e.g. "time [s]".
   std::string y_label;  ///< With its unit, e.g. "theta [deg]".
   std::vector<PlotSeries> series;
-  std::optional<PlotBand> band;
+  std::vector<PlotBand> bands;  ///< Drawn in order, under the series.
 
   Subplot& AddSeries(std::vector<double> x, std::vector<double> y, std::string label);
   /// A dashed series.
   Subplot& AddTarget(std::vector<double> x, std::vector<double> y, std::string label);
+  /// Replaces the bands by this one (grey).
   Subplot& SetBand(std::vector<double> x, std::vector<double> y_low, std::vector<double> y_high,
                    std::string label);
+  /// Adds a band, drawn over the bands added before (overlaps look darker).
+  Subplot& AddBand(std::vector<double> x, std::vector<double> y_low, std::vector<double> y_high,
+                   std::string label, std::string color = "#7f7f7f");
 };
 
 struct Figure {

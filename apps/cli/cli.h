@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,6 +36,18 @@ CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& target,
 CLI::Option* AddInteger(CLI::App& app, const std::string& name, int& target,
                         const std::string& description, int min, int max);
 
+/// Adds a string option that accepts exactly one of `choices` (e.g. --integrator rk4|heun2|ab2);
+/// anything else is refused with the list and the closest choice ("did you mean 'rk4'?").
+CLI::Option* AddChoice(CLI::App& app, const std::string& name, std::string& target,
+                       const std::string& description, const std::vector<std::string>& choices);
+
+/// Adds an option holding a comma-separated list of numbers ("5,10,15"), each checked like
+/// Number(range); an empty list, an empty item ("5,,10") or a bad item is refused naming the
+/// item. The default (the list `target` holds) is shown in --help.
+CLI::Option* AddNumberList(CLI::App& app, const std::string& name, std::vector<double>& target,
+                           const std::string& description,
+                           const common::Range& range = common::Range::Any());
+
 /// Adds --azimuth-step-deg, the main-rotor azimuth per time step (seed Table 2), validated by
 /// hfm::sim::AzimuthStep (one allowed range for trim, simulation, linearisation and coupling).
 CLI::Option* AddAzimuthStep(CLI::App& app, hfm::sim::AzimuthStep& target);
@@ -42,7 +55,8 @@ CLI::Option* AddAzimuthStep(CLI::App& app, hfm::sim::AzimuthStep& target);
 /// Parses argv into `app` and runs `body`. Returns the process exit status:
 ///   --help: the help text on stdout, 0;  a bad command line: the message and a hint on
 ///   stderr, 2 (ExitCode::kBadInput);  common::InputError from the body: "<program>: error:
-///   <message>", 2;  any other exception: "<program>: error: <message>", 1;  otherwise the
+///   <message>", 2;  with a bad command line, each unknown option (or command) is named with
+///   the closest known one of the (sub)command ("did you mean '--speed-m-per-s'?");  any other exception: "<program>: error: <message>", 1;  otherwise the
 ///   body's ExitCode.
 int Run(CLI::App& app, int argc, char** argv, const std::function<common::ExitCode()>& body);
 

@@ -1,95 +1,38 @@
 // hfm linearize, hfm lqr, and hfm fly --trajectory ... --autopilot lqr (seed Section 3.2, 5.2).
+// The logic is in hfm::control (autopilot_flight.h, autopilot_weights.h); this file declares
+// the options and writes the output (CSV, plots, the ADS-33E check).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <iostream>
-#include <sstream>
-
-#include <Eigen/Eigenvalues>
+#include <limits>
+#include <memory>
+#include <optional>
 
 #include "commands.h"
-#include "hfm/control/ads33.h"
-#include "hfm/control/autopilot.h"
-#include "hfm/control/lqr.h"
-#include "common/error.h"
-#include "common/units.h"
-#include "common/config_file.h"
 #include "common/csv_writer.h"
+#include "common/error.h"
 #include "common/plot.h"
+#include "common/units.h"
+#include "hfm/control/ads33.h"
+#include "hfm/control/autopilot_flight.h"
+#include "hfm/control/autopilot_weights.h"
+#include "hfm/control/lqr.h"
 #include "hfm/linear/linearize.h"
-#include "hfm/sim/simulation.h"
+#include "hfm/sim/integrator.h"
 #include "progress.h"
-#include "time_history.h"
 
 namespace hfm::apps {
 namespace {
-
-struct AutopilotSettings {
-  Eigen::VectorXd q_diagonal;
-  Eigen::VectorXd r_diagonal;
-  control::PiAugmentationConfig pi;
-  double control_authority{};  // [rad]
-};
-
-// The defaults are those of examples/autopilot/sea_king_lqr_pi.cfg.
-AutopilotSettings DefaultSettings() {
-  AutopilotSettings s;
-  s.q_diagonal.resize(12);
-  s.q_diagonal << 0.25, 0.25, 0.25, 25.0, 25.0, 25.0, 4.0, 4.0, 4.0, 100.0, 100.0, 400.0;
-  s.r_diagonal = Eigen::VectorXd::Constant(4, 400.0);
-  s.pi.K_P.setZero();
-  s.pi.K_I << -0.002, 0.002, 0.002, -0.01;
-  s.control_authority = common::DegToRad(10.0);
-  return s;
-}
-
-AutopilotSettings ReadSettings(const std::string& path, int num_states, int num_controls) {
-  const common::ConfigDocument doc = common::ConfigDocument::ParseFile(path);
-  AutopilotSettings s = DefaultSettings();
-  const common::ConfigSection& lqr = doc.Section("lqr");
-  const auto to_vector = [](const std::vector<double>& v) {
-    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
-  };
-  s.q_diagonal = to_vector(lqr.GetDoubleList("q_diagonal", static_cast<size_t>(num_states),
-                                             common::Range::NonNegative()));
-  s.r_diagonal = to_vector(lqr.GetDoubleList("r_diagonal", static_cast<size_t>(num_controls),
-                                             common::Range::Positive()));
-  if (doc.HasSection("pi")) {
-    const common::ConfigSection& pi = doc.Section("pi");
-    s.pi.K_P = to_vector(pi.GetDoubleList("k_p", 4));
-    s.pi.K_I = to_vector(pi.GetDoubleList("k_i", 4));
-    s.control_authority =
-        common::DegToRad(pi.GetDouble("control_authority_deg", common::Range::OpenClosed(0.0, 45.0)));
-  }
-  doc.CheckAllConsumed();
-  return s;
-}
-
-std::vector<double> ParseSpeedList(const std::string& text) {
-  std::vector<double> speeds;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(v >= 0.0 && v <= 90.0))
-      throw common::InputError("--schedule-speeds-mps: '" + item +
-                       "' is not a speed in [0, 90] m/s (expected a comma-separated list, "
-                       "e.g. 5,10,15)");
-    speeds.push_back(v);
-  }
-  if (speeds.empty()) throw common::InputError("--schedule-speeds-mps: expected at least one speed");
-  return speeds;
-}
 
 void PrintLqr(const control::LqrResult& r, const linear::LinearModel& model) {
   std::printf("LQR gain K (%d x %d), du = -K dx; rows: controls, columns: states\n",
               static_cast<int>(r.K.rows()), static_cast<int>(r.K.cols()));
   std::printf("%12s", "");
-  for (int j = 0; j < model.num_states(); ++j) std::printf(" %10s", model.states()[j].name.c_str());
+  for (int j = 0; j < model.num_states(); ++j) std::printf(" %13s", model.states()[j].name.c_str());
   std::printf("\n");
   for (int i = 0; i < r.K.rows(); ++i) {
     std::printf("%12s", model.controls()[i].name.c_str());
-    for (int j = 0; j < r.K.cols(); ++j) std::printf(" %10.3g", r.K(i, j));
+    for (int j = 0; j < r.K.cols(); ++j) std::printf(" %13.6g", r.K(i, j));
     std::printf("\n");
   }
   std::printf("Riccati residual / |Q| = %.3g (%s)\nclosed-loop eigenvalues [1/s]:\n",
@@ -98,224 +41,306 @@ void PrintLqr(const control::LqrResult& r, const linear::LinearModel& model) {
     std::printf("  %12.5f %+12.5fi\n", ev.real(), ev.imag());
 }
 
+// ---- ADS-33E bands in the landing plots (seed Figs 12-13) ----
+
+const char* kDesiredColor = "#2ca02c";
+const char* kAdequateColor = "#ff7f0e";
+
+struct Limits {
+  std::optional<double> desired, adequate;  // half-widths, SI
+};
+
+Limits LimitsOf(const control::AutopilotManoeuvre& m, control::ads33::Quantity q) {
+  if (!m.spec) return {};
+  for (const auto& c : m.spec->criteria)
+    if (c.quantity == q) return {c.desired, c.adequate};
+  return {};
+}
+
+Limits Scaled(Limits l, double scale) {
+  if (l.desired) *l.desired *= scale;
+  if (l.adequate) *l.adequate *= scale;
+  return l;
+}
+
+// Half-widths per sample of one band (std::nullopt: no band).
+using HalfWidths = std::optional<std::vector<double>>;
+
+HalfWidths Constant(const std::optional<double>& limit, std::size_t n) {
+  if (!limit) return std::nullopt;
+  return std::vector<double>(n, *limit);
+}
+
+// The bands centre +- half-width over the checked window (t >= window_start): adequate first,
+// desired over it.
+void AddBands(common::Subplot& plot, const std::vector<double>& t,
+              const std::vector<double>& centre, double window_start, const HalfWidths& desired,
+              const HalfWidths& adequate) {
+  const auto add = [&](const HalfWidths& w, const char* label, const char* color) {
+    if (!w) return;
+    std::vector<double> x, lo, hi;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      if (t[k] < window_start) continue;
+      x.push_back(t[k]);
+      lo.push_back(centre[k] - (*w)[k]);
+      hi.push_back(centre[k] + (*w)[k]);
+    }
+    if (!x.empty()) plot.AddBand(std::move(x), std::move(lo), std::move(hi), label, color);
+  };
+  add(adequate, "ADS-33E adequate", kAdequateColor);
+  add(desired, "ADS-33E desired", kDesiredColor);
+}
+
+void AddBands(common::Subplot& plot, const std::vector<double>& t,
+              const std::vector<double>& centre, double window_start, const Limits& limits) {
+  AddBands(plot, t, centre, window_start, Constant(limits.desired, t.size()),
+           Constant(limits.adequate, t.size()));
+}
+
+// The extent on the north (or east) axis of the box of half-widths `along` x `across` the
+// reference heading psi_ref [rad]: |cos| along + |sin| across (east: |sin| along + |cos|
+// across). A missing limit is allowed only where it does not project.
+HalfWidths BoxHalfWidths(const std::vector<double>& psi_ref, const std::optional<double>& along,
+                         const std::optional<double>& across, bool north) {
+  if (!along && !across) return std::nullopt;
+  std::vector<double> w(psi_ref.size());
+  for (std::size_t k = 0; k < psi_ref.size(); ++k) {
+    const double c = std::abs(std::cos(psi_ref[k])), s = std::abs(std::sin(psi_ref[k]));
+    const double wa = north ? c : s, wc = north ? s : c;
+    if ((wa > 1e-9 && !along) || (wc > 1e-9 && !across)) return std::nullopt;
+    w[k] = (wa > 1e-9 ? wa * *along : 0.0) + (wc > 1e-9 ? wc * *across : 0.0);
+  }
+  return w;
+}
+
+std::vector<double> Minus(std::vector<double> a, const std::vector<double>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] -= b[i];
+  return a;
+}
+
+void PlotAutopilotFlight(const control::AutopilotManoeuvre& m, const sim::TimeHistory& history,
+                         const std::string& prefix) {
+  using control::ads33::Quantity;
+  const auto col = [&](const std::string& name, double scale = 1.0) {
+    return history.Column(name, scale);
+  };
+  const auto t = col("time_s");
+  const std::string xl = "time [s]";
+  const double t_window = m.evaluation_start;
+  // Position bands: the longitudinal and lateral limits are along and across the reference
+  // heading; in x_e (north) and y_e (east) the band is the box's extent on that axis.
+  const Limits along = LimitsOf(m, Quantity::kLongitudinalError);
+  const Limits across = LimitsOf(m, Quantity::kLateralError);
+  const Limits altitude = LimitsOf(m, Quantity::kAltitudeError);
+  const Limits heading_deg = Scaled(LimitsOf(m, Quantity::kHeadingError), common::RadToDeg(1.0));
+  const auto psi_ref = col("target_psi_deg", common::DegToRad(1.0));
+  const auto position_band = [&](common::Subplot& plot, const std::string& target, bool north) {
+    AddBands(plot, t, col(target), t_window,
+             BoxHalfWidths(psi_ref, along.desired, across.desired, north),
+             BoxHalfWidths(psi_ref, along.adequate, across.adequate, north));
+  };
+
+  // Seed Figs 12-13 layout: positions with the target, attitude, controls, main-rotor forces.
+  common::Figure fig;
+  fig.title = "LQR + PI autopilot: " + m.name + " (bands: ADS-33E-PRF desired / adequate)";
+  fig.cols = 2;
+  position_band(fig.AddSubplot("(a) north position", xl, "x_e [m]")
+                    .AddSeries(t, col("x_e_m"), "x_e")
+                    .AddTarget(t, col("target_x_e_m"), "x_e target"),
+                "target_x_e_m", true);
+  position_band(fig.AddSubplot("(a) east position", xl, "y_e [m]")
+                    .AddSeries(t, col("y_e_m"), "y_e")
+                    .AddTarget(t, col("target_y_e_m"), "y_e target"),
+                "target_y_e_m", false);
+  AddBands(fig.AddSubplot("(a) altitude", xl, "-z_e [m]")
+               .AddSeries(t, col("z_e_m", -1.0), "altitude")
+               .AddTarget(t, col("target_z_e_m", -1.0), "altitude target"),
+           t, col("target_z_e_m", -1.0), t_window, altitude);
+  AddBands(fig.AddSubplot("(b) attitude (band: heading)", xl, "[deg]")
+               .AddSeries(t, col("phi_deg"), "Phi")
+               .AddSeries(t, col("theta_deg"), "Theta")
+               .AddSeries(t, col("psi_deg"), "Psi")
+               .AddTarget(t, col("target_psi_deg"), "Psi target"),
+           t, col("target_psi_deg"), t_window, heading_deg);
+  fig.AddSubplot("(c) controls", xl, "[deg]")
+      .AddSeries(t, col("theta_0_deg"), "theta_0")
+      .AddSeries(t, col("theta_1c_deg"), "theta_1c")
+      .AddSeries(t, col("theta_1s_deg"), "theta_1s")
+      .AddSeries(t, col("theta_0T_deg"), "theta_0T");
+  auto& forces = fig.AddSubplot("(d) main-rotor forces, offset from trim", xl, "[kN]");
+  for (const char* name : {"main_Fx_B_n", "main_Fy_B_n", "main_Fz_B_n"})
+    forces.AddSeries(t, history.OffsetFromStart(name, 1e-3), name);
+  common::RenderPng(fig, prefix + ".png");
+
+  // Tracking errors (flown - target): horizontal errors along and across the reference heading
+  // (the axes of the ADS-33E position criteria), altitude and heading, with the bands.
+  const auto ex = Minus(col("x_e_m"), col("target_x_e_m"));
+  const auto ey = Minus(col("y_e_m"), col("target_y_e_m"));
+  std::vector<double> e_along(t.size()), e_across(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double c = std::cos(psi_ref[k]), s = std::sin(psi_ref[k]);
+    e_along[k] = c * ex[k] + s * ey[k];
+    e_across[k] = -s * ex[k] + c * ey[k];
+  }
+  const std::vector<double> zero(t.size(), 0.0);
+  common::Figure err;
+  err.title = "Tracking errors (flown - target), bands: ADS-33E-PRF desired / adequate";
+  AddBands(err.AddSubplot("along-track error (reference heading)", xl, "[m]")
+               .AddSeries(t, e_along, "along track"),
+           t, zero, t_window, along);
+  AddBands(err.AddSubplot("cross-track error", xl, "[m]").AddSeries(t, e_across, "cross track"),
+           t, zero, t_window, across);
+  AddBands(err.AddSubplot("altitude error", xl, "[m]")
+               .AddSeries(t, Minus(col("z_e_m", -1.0), col("target_z_e_m", -1.0)), "altitude"),
+           t, zero, t_window, altitude);
+  AddBands(err.AddSubplot("heading error", xl, "[deg]")
+               .AddSeries(t, Minus(col("psi_deg"), col("target_psi_deg")), "Psi"),
+           t, zero, t_window, heading_deg);
+  common::RenderPng(err, prefix + "_errors.png");
+  std::printf("wrote %s.png, %s_errors.png\n", prefix.c_str(), prefix.c_str());
+}
+
 }  // namespace
 
-void DeclareLinearize(io::CommandSet& set) {
-  io::Command& c = set.Add("linearize", "Linear model about a trim point (seed eq. (17)-(19))");
-  AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "trim speed [m/s]", common::Range::Closed(0.0, 90.0), 10.0);
-  c.AddPath("out", "linear-model file (JSON, format hfm-linear-model)").Required();
+Command AddLinearize(CLI::App& app) {
+  struct Options {
+    AircraftOptions aircraft;
+    double speed_m_per_s{10.0};
+    std::string out;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* c =
+      app.add_subcommand("linearize", "Linear model about a trim point (seed eq. (17)-(19))");
+  c->footer(cli::ExitCodeHelp());
+  AddAircraftOptions(*c, o->aircraft);
+  cli::AddNumber(*c, "--speed-m-per-s", o->speed_m_per_s, "trim speed [m/s]",
+                 common::Range::Closed(0.0, 90.0));
+  c->add_option("--out", o->out, "linear-model file (JSON, format hfm-linear-model)")
+      ->type_name("FILE")
+      ->required();
+  return {c, [o] {
+            const vehicle::Helicopter h = vehicle::Helicopter::FromFile(o->aircraft.aircraft);
+            const vehicle::Environment env = o->aircraft.environment();
+            const trim::TrimConfig tc = o->aircraft.trim_config();
+            trim::TrimCondition cond;
+            cond.speed = o->speed_m_per_s;
+            const trim::TrimResult r = trim::CalcTrim(h, env, cond, tc);
+            if (!ReportTrim(r, false)) return common::ExitCode::kNotConverged;
+            linear::LinearizeConfig lc;
+            lc.azimuth_step = tc.azimuth_step;
+            lc.method = tc.method;
+            const linear::LinearModel model = linear::CalcLinearModel(h, env, r, lc);
+            linear::WriteLinearModelFile(model, o->out);
+            std::printf("wrote %s\n%s", o->out.c_str(),
+                        linear::FormatModes(model, linear::CalcModes(model)).c_str());
+            return common::ExitCode::kSuccess;
+          }};
 }
 
-int RunLinearize(const io::ParsedArgs& args) {
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(args.GetString("aircraft"));
-  const vehicle::Environment env = ReadEnvironment(args);
-  const trim::TrimConfig tc = ReadTrimConfig(args);
-  trim::TrimCondition cond;
-  cond.speed = args.GetDouble("speed-mps");
-  const trim::TrimResult r = TrimOrExit(h, env, cond, tc, false);
-  linear::LinearizeConfig lc;
-  lc.azimuth_step = tc.azimuth_step;
-  lc.method = tc.method;
-  const linear::LinearModel model = linear::CalcLinearModel(h, env, r, lc);
-  linear::WriteLinearModelFile(model, args.GetString("out"));
-  std::printf("wrote %s\n%s", args.GetString("out").c_str(),
-              linear::FormatModes(model, linear::CalcModes(model)).c_str());
-  return 0;
+Command AddLqr(CLI::App& app) {
+  struct Options {
+    std::string model, weights;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* c =
+      app.add_subcommand("lqr", "LQR gain for any linear-model file (seed eq. (20)-(23))");
+  c->footer(cli::ExitCodeHelp());
+  c->add_option("--model", o->model, "linear-model file (JSON, format hfm-linear-model)")
+      ->type_name("FILE")
+      ->required();
+  c->add_option("--weights", o->weights,
+                "weights file with [lqr] q_diagonal and r_diagonal (see "
+                "examples/autopilot/sea_king_lqr_pi.cfg); default: the Sea King weights, for "
+                "models with 12 states and 4 controls")
+      ->type_name("FILE");
+  return {c, [o] {
+            const linear::LinearModel model = linear::ReadLinearModelFile(o->model);
+            control::AutopilotWeights w;
+            if (!o->weights.empty()) {
+              w = control::ReadAutopilotWeightsFile(o->weights, model.num_states(),
+                                                    model.num_controls());
+            } else {
+              w = control::MakeSeaKingAutopilotWeights();
+              if (model.num_states() != 12 || model.num_controls() != 4)
+                throw common::InputError(
+                    o->model + ": the model has " + std::to_string(model.num_states()) +
+                    " states and " + std::to_string(model.num_controls()) +
+                    " controls; give --weights for it (the defaults are for 12 and 4)");
+            }
+            const Eigen::MatrixXd Q = w.q_diagonal.asDiagonal();
+            const Eigen::MatrixXd R = w.r_diagonal.asDiagonal();
+            const control::LqrResult r = control::CalcLqr(model.A(), model.B(), Q, R);
+            PrintLqr(r, model);
+            return common::ExitCode::kSuccess;
+          }};
 }
 
-void DeclareLqr(io::CommandSet& set) {
-  io::Command& c = set.Add("lqr", "LQR gain for any linear-model file (seed eq. (20)-(23))");
-  c.AddPath("model", "linear-model file (JSON, format hfm-linear-model)").Required();
-  c.AddPath("weights",
-            "weights file with [lqr] q_diagonal and r_diagonal (see "
-            "examples/autopilot/sea_king_lqr_pi.cfg); default: the Sea King weights, for "
-            "models with 12 states and 4 controls");
+void AddAutopilotFlightOptions(CLI::App& c, AutopilotFlightOptions& o) {
+  c.add_option("--trajectory", o.trajectory,
+               "fly a trajectory with the autopilot instead of an open-loop input: "
+               "lateral-reposition, descent, landing (seed Fig. 11) or a trajectory file")
+      ->type_name("NAME|FILE");
+  cli::AddChoice(c, "--autopilot", o.autopilot, "pilot model for --trajectory", {"lqr"});
+  c.add_option("--autopilot-config", o.autopilot_config,
+               "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.cfg); default: "
+               "the Sea King weights")
+      ->type_name("FILE");
+  cli::AddNumberList(c, "--schedule-speeds-m-per-s", o.schedule_speeds_m_per_s,
+                     "gain-schedule trim speeds, increasing [m/s]",
+                     common::Range::Closed(0.0, 90.0));
 }
 
-int RunLqr(const io::ParsedArgs& args) {
-  const linear::LinearModel model = linear::ReadLinearModelFile(args.GetString("model"));
-  AutopilotSettings s;
-  if (auto w = args.GetOptionalString("weights")) {
-    s = ReadSettings(*w, model.num_states(), model.num_controls());
-  } else {
-    s = DefaultSettings();
-    if (model.num_states() != 12 || model.num_controls() != 4)
-      throw common::InputError(args.GetString("model") + ": the model has " +
-                       std::to_string(model.num_states()) + " states and " +
-                       std::to_string(model.num_controls()) +
-                       " controls; give --weights for it (the defaults are for 12 and 4)");
-  }
-  const Eigen::MatrixXd Q = s.q_diagonal.asDiagonal();
-  const Eigen::MatrixXd R = s.r_diagonal.asDiagonal();
-  const control::LqrResult r = control::CalcLqr(model.A(), model.B(), Q, R);
-  PrintLqr(r, model);
-  return 0;
-}
+common::ExitCode RunAutopilotFlight(const AircraftOptions& aircraft,
+                                    const AutopilotFlightOptions& options,
+                                    const std::string& prefix, bool plots) {
+  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(aircraft.aircraft);
+  const vehicle::Environment env = aircraft.environment();
+  const control::AutopilotManoeuvre manoeuvre = control::MakeAutopilotManoeuvre(options.trajectory);
+  control::AutopilotFlightConfig config;
+  config.schedule_speeds = options.schedule_speeds_m_per_s;
+  if (!options.autopilot_config.empty())
+    config.weights = control::ReadAutopilotWeightsFile(options.autopilot_config, 12, 4);
+  config.trim = aircraft.trim_config();
+  const control::Trajectory& traj = manoeuvre.trajectory;
 
-int RunAutopilotFlight(const io::ParsedArgs& args) {
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(args.GetString("aircraft"));
-  const vehicle::Environment env = ReadEnvironment(args);
-  const trim::TrimConfig tc = ReadTrimConfig(args);
-  const std::string prefix = args.GetString("out");
-
-  // The trajectory: a built-in landing segment of the seed (Fig. 11) or a file.
-  const std::string which = args.GetString("trajectory");
-  control::LandingManoeuvreConfig landing;
-  control::Trajectory traj = [&] {
-    if (which == "lateral-reposition") {
-      landing.station_B = Eigen::Vector3d(0, 0, -25);
-      return control::MakeLateralRepositionTrajectory(landing);
-    }
-    if (which == "descent") {
-      landing.station_B = Eigen::Vector3d(0, -18, -25);
-      return control::MakeDescentTrajectory(landing);
-    }
-    if (which == "landing") return control::MakeLandingTrajectory(landing);
-    return control::ReadTrajectoryFile(which);
-  }();
-  const bool builtin = which == "lateral-reposition" || which == "descent" || which == "landing";
-
-  const AutopilotSettings s = args.GetOptionalString("autopilot-config")
-                                  ? ReadSettings(*args.GetOptionalString("autopilot-config"), 12, 4)
-                                  : DefaultSettings();
   // Gain schedule: trim and linearise at each speed (seed: "closest trimmed condition").
-  std::vector<linear::LinearModel> models;
-  std::vector<trim::TrimResult> trims;
-  linear::LinearizeConfig lc;
-  lc.azimuth_step = tc.azimuth_step;
-  lc.method = tc.method;
   ProgressReporter schedule_progress("gain schedule");
   const auto schedule_start = std::chrono::steady_clock::now();
-  const std::vector<double> speeds = ParseSpeedList(args.GetString("schedule-speeds-mps"));
-  for (size_t i = 0; i < speeds.size(); ++i) {
-    trim::TrimCondition cond;
-    cond.speed = speeds[i];
-    cond.heading = traj.Evaluate(traj.start_time()).psi;
-    trims.push_back(TrimOrExit(h, env, cond, tc, false));
-    models.push_back(linear::CalcLinearModel(h, env, trims.back(), lc));
-    schedule_progress.Report(static_cast<double>(i + 1) / speeds.size());
-  }
+  const control::GainScheduleDesign design = control::DesignGainSchedule(
+      h, env, config, traj.Evaluate(traj.start_time()).psi,
+      [&](double f) { schedule_progress.Report(f); });
   schedule_progress.Done();
-  const control::GainSchedule schedule = control::CalcGainSchedule(
-      models, Eigen::MatrixXd(s.q_diagonal.asDiagonal()), Eigen::MatrixXd(s.r_diagonal.asDiagonal()));
+  for (const trim::TrimResult& r : design.trims)
+    if (!ReportTrim(r, false)) return common::ExitCode::kNotConverged;
   std::printf("gain schedule: %zu point(s) trimmed, linearised and LQR-designed in %.2f s\n",
-              speeds.size(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - schedule_start).count());
+              config.schedule_speeds.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - schedule_start)
+                  .count());
 
-  // Start trimmed at the trajectory's start, at the speed nearest to it.
-  const control::TrajectorySample start = traj.Evaluate(traj.start_time());
-  const int first = schedule.FindNearestIndex(start.v_E.head<2>().norm());
-  const trim::TrimResult& trim0 = trims[static_cast<size_t>(first)];
-  control::PiAugmentationConfig pi = s.pi;
-  pi.u_min = trim0.controls - Eigen::Vector4d::Constant(s.control_authority);
-  pi.u_max = trim0.controls + Eigen::Vector4d::Constant(s.control_authority);
-  const double dt = sim::CalcTimeStep(h, tc.azimuth_step);
-  const auto& mr = h.main_rotor().config();
-  const control::Autopilot ap(schedule, pi, traj,
-                              control::BladePassageFilter(12, mr.num_blades, mr.rotor_speed, dt));
-  Eigen::VectorXd x = trim0.state;
-  x.segment<3>(dynamics::kXe) = start.p_E;
-  control::AutopilotState aps = ap.MakeState(x.head<12>());
-  sim::StateIntegrator integrator(h, env, tc.method);
-  sim::IntegratorMemory memory;
-  vehicle::Evaluation ev;
-
-  std::vector<std::string> columns = sim::OutputChannelNames();
-  for (const char* c : {"target_x_e_m", "target_y_e_m", "target_z_e_m", "target_psi_deg"})
-    columns.push_back(c);
-  common::CsvWriter csv(prefix + ".csv", columns);
-  control::ads33::FlownHistory flown;
-  TimeHistory history;
-  history.names = columns;
-  std::vector<std::vector<double>>& rows = history.rows;
-  std::vector<double> row;
-  const double t0 = traj.start_time(), t1 = traj.end_time();
-  const auto steps = static_cast<std::int64_t>(std::llround((t1 - t0) / dt));
   ProgressReporter progress("autopilot flight");
   const auto flight_start = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    const double t = t0 + k * dt;
-    const control::AutopilotOutput out = ap.Update(t, x.head<12>(), &aps);
-    const Eigen::VectorXd u = out.command.u;
-    const Eigen::VectorXd x_start = x;
-    integrator.Step(dt, u, &x, &memory, &ev);
-    aps.integrator += dt * out.command.integratorDt;
-    sim::CalcOutputChannels(h, t, x_start, u, ev, &row);
-    const control::TrajectorySample ref = traj.Evaluate(t);
-    row.insert(row.end(), {ref.p_E.x(), ref.p_E.y(), ref.p_E.z(), common::RadToDeg(ref.psi)});
-    csv.WriteRow(row);
-    rows.push_back(row);
-    flown.time.push_back(t);
-    flown.p_E.push_back(x_start.segment<3>(dynamics::kXe));
-    flown.psi.push_back(x_start[dynamics::kPsi]);
-    if (k % 360 == 0) progress.Report(static_cast<double>(k) / static_cast<double>(steps));
-  }
+  const control::AutopilotFlight flight = control::FlyAutopilot(
+      h, env, config, design, manoeuvre, [&](double f) { progress.Report(f); });
   progress.Done();
   const double flight_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - flight_start).count();
+  const double t0 = traj.start_time(), t1 = traj.end_time();
   std::printf("flight: %.2f s simulated in %.2f s wall (%.1fx real time, %s, %.2f deg steps)\n",
-              t1 - t0, flight_wall, (t1 - t0) / flight_wall, sim::ToString(tc.method).c_str(),
-              tc.azimuth_step.deg());
-  std::printf("wrote %s (%zu samples)\n", (prefix + ".csv").c_str(), rows.size());
-
-  // ADS-33E-PRF style checks (limits from hfm/control/ads33.cc; see there for what is built in).
-  if (builtin && which != "landing") {
-    const control::ads33::MteSpec spec = which == "descent"
-                                             ? control::ads33::MakeDescentSpec()
-                                             : control::ads33::MakeLateralRepositionSpec();
-    const auto results = control::ads33::CheckMte(spec, traj, flown, landing.start_delay, t1);
-    std::printf("%s:\n%s", spec.name.c_str(), control::ads33::FormatResults(results).c_str());
+              t1 - t0, flight_wall, (t1 - t0) / flight_wall,
+              sim::ToString(config.trim.method).c_str(), config.trim.azimuth_step.deg());
+  {
+    common::CsvWriter csv(prefix + ".csv", flight.history.names);
+    for (const auto& row : flight.history.rows) csv.WriteRow(row);
   }
+  std::printf("wrote %s (%zu samples)\n", (prefix + ".csv").c_str(), flight.history.rows.size());
 
-  if (!args.GetFlag("no-plots")) {
-    const auto col = [&](const std::string& name, double scale = 1.0) {
-      return history.Column(name, scale);
-    };
-    const auto t = col("time_s");
-    const std::string xl = "time [s]";
-    // Seed Figs 12-13 layout: (a) positions with the target, (b) attitude, (c) controls,
-    // (d) main-rotor forces as offsets from trim.
-    common::Figure fig;
-    fig.title = "LQR + PI autopilot: " + which;
-    fig.cols = 2;
-    fig.AddSubplot("(a) positions", xl, "[m]")
-        .AddSeries(t, col("x_e_m"), "x_e")
-        .AddTarget(t, col("target_x_e_m"), "x_e target")
-        .AddSeries(t, col("y_e_m"), "y_e")
-        .AddTarget(t, col("target_y_e_m"), "y_e target")
-        .AddSeries(t, col("z_e_m", -1.0), "altitude")
-        .AddTarget(t, col("target_z_e_m", -1.0), "altitude target");
-    fig.AddSubplot("(b) attitude", xl, "[deg]")
-        .AddSeries(t, col("phi_deg"), "Phi")
-        .AddSeries(t, col("theta_deg"), "Theta")
-        .AddSeries(t, col("psi_deg"), "Psi");
-    fig.AddSubplot("(c) controls", xl, "[deg]")
-        .AddSeries(t, col("theta_0_deg"), "theta_0")
-        .AddSeries(t, col("theta_1c_deg"), "theta_1c")
-        .AddSeries(t, col("theta_1s_deg"), "theta_1s")
-        .AddSeries(t, col("theta_0T_deg"), "theta_0T");
-    auto& forces = fig.AddSubplot("(d) main-rotor forces, offset from trim", xl, "[kN]");
-    for (const char* name : {"main_Fx_B_n", "main_Fy_B_n", "main_Fz_B_n"})
-      forces.AddSeries(t, history.OffsetFromStart(name, 1e-3), name);
-    common::RenderPng(fig, prefix + ".png");
-    // Tracking errors, with the tolerance of the seed's 8 s completion where it applies.
-    common::Figure err;
-    err.title = "Tracking errors (flown - target)";
-    const auto minus = [](std::vector<double> a, const std::vector<double>& b) {
-      for (size_t i = 0; i < a.size(); ++i) a[i] -= b[i];
-      return a;
-    };
-    err.AddSubplot("position error", xl, "[m]")
-        .AddSeries(t, minus(col("x_e_m"), col("target_x_e_m")), "x_e")
-        .AddSeries(t, minus(col("y_e_m"), col("target_y_e_m")), "y_e")
-        .AddSeries(t, minus(col("z_e_m"), col("target_z_e_m")), "z_e");
-    err.AddSubplot("heading error", xl, "[deg]")
-        .AddSeries(t, minus(col("psi_deg"), col("target_psi_deg")), "Psi");
-    common::RenderPng(err, prefix + "_errors.png");
-    std::printf("wrote %s.png, %s_errors.png\n", prefix.c_str(), prefix.c_str());
-  }
-  return 0;
+  // ADS-33E-PRF checks (limits from hfm/control/ads33.cc; see there for what is built in).
+  if (manoeuvre.spec)
+    std::printf("%s:\n%s", manoeuvre.spec->name.c_str(),
+                control::ads33::FormatResults(flight.checks).c_str());
+
+  if (plots) PlotAutopilotFlight(manoeuvre, flight.history, prefix);
+  return common::ExitCode::kSuccess;
 }
 
 }  // namespace hfm::apps

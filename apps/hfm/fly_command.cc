@@ -3,23 +3,20 @@
 // intrinsic response to the input), and plots in the layout of the seed's Figs 12-13
 // (positions, attitude, controls, main-rotor forces).
 #include <cstdio>
-#include <algorithm>
-#include <map>
-
-#include "common/error.h"
+#include <memory>
 
 #include "commands.h"
-#include "common/units.h"
 #include "common/csv_writer.h"
 #include "common/plot.h"
+#include "common/units.h"
 #include "hfm/sim/simulation.h"
+#include "hfm/sim/time_history.h"
 #include "progress.h"
-#include "time_history.h"
 
 namespace hfm::apps {
 namespace {
 
-using History = TimeHistory;  // the output channels of hfm::sim, one row per step
+using History = sim::TimeHistory;  // the output channels of hfm::sim, one row per step
 
 History FlyAndRecord(const vehicle::Helicopter& h, const vehicle::Environment& env,
                      const Eigen::VectorXd& x0, const sim::ControlLaw& law,
@@ -36,7 +33,7 @@ History FlyAndRecord(const vehicle::Helicopter& h, const vehicle::Environment& e
           const vehicle::Evaluation& ev) {
         sim::CalcOutputChannels(h, t, x, u, ev, &row);
         csv.WriteRow(row);
-        hist.rows.push_back(row);
+        hist.AddRow(row);
       },
       nullptr, [&](double f) { progress.Report(f); });
   progress.Done();
@@ -97,51 +94,75 @@ void PlotFlight(const History& m, const std::string& prefix) {
   }
 }
 
+struct FlyOptions {
+  AircraftOptions aircraft;
+  double speed_m_per_s{10.0};
+  std::string manoeuvre{"collective-pullup"};
+  double duration_s{6.0};
+  double pullup_start_s{0.5}, pullup_duration_s{2.0}, pullup_amplitude_deg{5.0};
+  std::string out;
+  bool no_plots{false};
+  AutopilotFlightOptions autopilot;
+};
+
+common::ExitCode RunOpenLoopFlight(const FlyOptions& o);
+
 }  // namespace
 
-void DeclareFly(io::CommandSet& set) {
-  io::Command& c = set.Add("fly", "Trim, then fly a manoeuvre and the drift; CSV and PNG output");
-  AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "trim speed [m/s]", common::Range::Closed(0.0, 90.0), 10.0);
-  c.AddEnum("manoeuvre", "the input to fly", {"collective-pullup", "none"}, "collective-pullup");
-  c.AddDouble("duration-s", "simulated time [s]", common::Range::OpenClosed(0.0, 600.0), 6.0);
-  c.AddDouble("pullup-start-s", "start of the collective input [s]", common::Range::NonNegative(),
-              0.5);
-  c.AddDouble("pullup-duration-s", "length of the collective input [s] (seed: 2 s)",
-              common::Range::Positive(), 2.0);
-  c.AddDouble("pullup-amplitude-deg", "peak collective increase [deg] (seed: 5 deg)",
-              common::Range::Closed(-15.0, 15.0), 5.0);
-  c.AddPath("out", "output prefix: PREFIX.csv, PREFIX_drift.csv, PREFIX_response.csv, "
-                   "PREFIX_*.png").Required();
-  c.AddFlag("no-plots", "write CSV files only");
-  c.AddString("trajectory",
-              "fly a trajectory with the autopilot instead of an open-loop input: "
-              "lateral-reposition, descent, landing (seed Fig. 11) or a trajectory file");
-  c.AddEnum("autopilot", "pilot model for --trajectory", {"lqr"}, "lqr");
-  c.AddPath("autopilot-config", "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.cfg)");
-  c.AddString("schedule-speeds-mps", "gain-schedule trim speeds, comma-separated [m/s]", "10");
+Command AddFly(CLI::App& app) {
+  auto o = std::make_shared<FlyOptions>();
+  CLI::App* c =
+      app.add_subcommand("fly", "Trim, then fly a manoeuvre and the drift; CSV and PNG output");
+  c->footer(cli::ExitCodeHelp());
+  AddAircraftOptions(*c, o->aircraft);
+  cli::AddNumber(*c, "--speed-m-per-s", o->speed_m_per_s, "trim speed [m/s]",
+                 common::Range::Closed(0.0, 90.0));
+  cli::AddChoice(*c, "--manoeuvre", o->manoeuvre, "the input to fly",
+                 {"collective-pullup", "none"});
+  cli::AddNumber(*c, "--duration-s", o->duration_s, "simulated time [s]",
+                 common::Range::OpenClosed(0.0, 600.0));
+  cli::AddNumber(*c, "--pullup-start-s", o->pullup_start_s, "start of the collective input [s]",
+                 common::Range::NonNegative());
+  cli::AddNumber(*c, "--pullup-duration-s", o->pullup_duration_s,
+                 "length of the collective input [s] (seed: 2 s)", common::Range::Positive());
+  cli::AddNumber(*c, "--pullup-amplitude-deg", o->pullup_amplitude_deg,
+                 "peak collective increase [deg] (seed: 5 deg)",
+                 common::Range::Closed(-15.0, 15.0));
+  c->add_option("--out", o->out,
+                "output prefix: PREFIX.csv, PREFIX_drift.csv, PREFIX_response.csv, PREFIX_*.png")
+      ->type_name("PREFIX")
+      ->required();
+  c->add_flag("--no-plots", o->no_plots, "write CSV files only");
+  AddAutopilotFlightOptions(*c, o->autopilot);
+  return {c, [o] {
+            if (!o->autopilot.trajectory.empty())
+              return RunAutopilotFlight(o->aircraft, o->autopilot, o->out, !o->no_plots);
+            return RunOpenLoopFlight(*o);
+          }};
 }
 
-int RunFly(const io::ParsedArgs& args) {
-  if (args.GetOptionalString("trajectory")) return RunAutopilotFlight(args);
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(args.GetString("aircraft"));
-  const vehicle::Environment env = ReadEnvironment(args);
-  const trim::TrimConfig trim_config = ReadTrimConfig(args);
+namespace {
+
+common::ExitCode RunOpenLoopFlight(const FlyOptions& o) {
+  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(o.aircraft.aircraft);
+  const vehicle::Environment env = o.aircraft.environment();
+  const trim::TrimConfig trim_config = o.aircraft.trim_config();
   trim::TrimCondition cond;
-  cond.speed = args.GetDouble("speed-mps");
-  const trim::TrimResult trimmed = TrimOrExit(h, env, cond, trim_config, false);
+  cond.speed = o.speed_m_per_s;
+  const trim::TrimResult trimmed = trim::CalcTrim(h, env, cond, trim_config);
+  if (!ReportTrim(trimmed, false)) return common::ExitCode::kNotConverged;
 
   sim::SimulationConfig config;
   config.azimuth_step = trim_config.azimuth_step;
   config.method = trim_config.method;
-  config.duration = args.GetDouble("duration-s");
-  const std::string prefix = args.GetString("out");
+  config.duration = o.duration_s;
+  const std::string& prefix = o.out;
 
   sim::CollectivePullup pullup;
-  pullup.start = args.GetDouble("pullup-start-s");
-  pullup.duration = args.GetDouble("pullup-duration-s");
-  pullup.amplitude = common::DegToRad(args.GetDouble("pullup-amplitude-deg"));
-  const bool with_input = args.GetString("manoeuvre") == "collective-pullup";
+  pullup.start = o.pullup_start_s;
+  pullup.duration = o.pullup_duration_s;
+  pullup.amplitude = common::DegToRad(o.pullup_amplitude_deg);
+  const bool with_input = o.manoeuvre == "collective-pullup";
   const Eigen::VectorXd u_trim = trimmed.controls;
 
   const History drift = FlyAndRecord(
@@ -158,7 +179,7 @@ int RunFly(const io::ParsedArgs& args) {
 
   // Response without the drift (seed Section 5.3, Figs 16-17).
   const std::vector<std::string> response_channels = {
-      "x_e_m", "y_e_m", "z_e_m", "u_mps", "v_mps", "w_mps", "phi_deg", "theta_deg", "psi_deg"};
+      "x_e_m", "y_e_m", "z_e_m", "u_m_per_s", "v_m_per_s", "w_m_per_s", "phi_deg", "theta_deg", "psi_deg"};
   std::vector<std::string> columns = {"time_s"};
   for (const auto& c : response_channels) columns.push_back("delta_" + c);
   {
@@ -178,7 +199,7 @@ int RunFly(const io::ParsedArgs& args) {
   std::printf("altitude change at %.2f s: %.2f m with the input, %.2f m drift, %.2f m response\n",
               config.duration, -z_m.back(), -z_d.back(), -(z_m.back() - z_d.back()));
 
-  if (!args.GetFlag("no-plots")) {
+  if (!o.no_plots) {
     PlotFlight(man, prefix);
     const auto t = man.Column("time_s");
     common::Figure fig;
@@ -198,7 +219,9 @@ int RunFly(const io::ParsedArgs& args) {
     std::printf("wrote %s_{positions,attitude,controls,rotor_forces,response}.png\n",
                 prefix.c_str());
   }
-  return 0;
+  return common::ExitCode::kSuccess;
 }
+
+}  // namespace
 
 }  // namespace hfm::apps

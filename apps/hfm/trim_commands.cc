@@ -1,39 +1,43 @@
 // hfm trim / hfm sweep.
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <iostream>
+#include <memory>
 
 #include "commands.h"
-#include "common/error.h"
-#include "common/units.h"
 #include "common/csv_writer.h"
+#include "common/error.h"
+#include "common/text.h"
 #include "common/plot.h"
+#include "common/units.h"
 #include "progress.h"
 
 namespace hfm::apps {
 
-void AddAircraftOptions(io::Command& c) {
-  c.AddPath("aircraft", "aircraft file (e.g. examples/aircraft/sea_king_mk50.cfg)").Required();
-  c.AddDouble("altitude-m", "ISA altitude of the earth-frame origin [m]",
-              common::Range::Closed(-500.0, 6000.0), 0.0);
-  c.AddDouble("isa-offset-k", "ISA temperature deviation [K]", common::Range::Closed(-60.0, 60.0),
-              0.0);
-  c.AddDouble("azimuth-step-deg", "main-rotor azimuth per time step [deg] (seed Table 2)",
-              common::Range::OpenClosed(0.0, 30.0), 1.0);
-  c.AddEnum("integrator", "time integration method", {"rk4", "heun2", "ab2"}, "rk4");
+void AddAircraftOptions(CLI::App& c, AircraftOptions& o) {
+  c.add_option("--aircraft", o.aircraft,
+               "aircraft file (e.g. examples/aircraft/sea_king_mk50.cfg)")
+      ->type_name("FILE")
+      ->required();
+  cli::AddNumber(c, "--altitude-m", o.altitude_m, "ISA altitude of the earth-frame origin [m]",
+                 common::Range::Closed(-500.0, 6000.0));
+  cli::AddNumber(c, "--isa-offset-k", o.isa_offset_k, "ISA temperature deviation [K]",
+                 common::Range::Closed(-60.0, 60.0));
+  cli::AddAzimuthStep(c, o.azimuth_step);
+  cli::AddChoice(c, "--integrator", o.integrator, "time integration method",
+                 {"rk4", "heun2", "ab2"});
 }
 
-vehicle::Environment ReadEnvironment(const io::ParsedArgs& args) {
+vehicle::Environment AircraftOptions::environment() const {
   vehicle::Environment env;
-  env.ground_altitude = args.GetDouble("altitude-m");
-  env.temperature_offset = args.GetDouble("isa-offset-k");
+  env.ground_altitude = altitude_m;
+  env.temperature_offset = isa_offset_k;
   return env;
 }
 
-trim::TrimConfig ReadTrimConfig(const io::ParsedArgs& args) {
+trim::TrimConfig AircraftOptions::trim_config() const {
   trim::TrimConfig c;
-  c.azimuth_step = sim::AzimuthStep::FromDegrees(args.GetDouble("azimuth-step-deg"));
-  c.method = sim::ParseIntegrationMethod(args.GetString("integrator"));
+  c.azimuth_step = azimuth_step;
+  c.method = sim::ParseIntegrationMethod(integrator);
   return c;
 }
 
@@ -51,7 +55,7 @@ void PrintTrim(const trim::TrimResult& r) {
 }
 
 const std::vector<std::string> kTrimColumns = {
-    "speed_mps",      "theta_0_deg",      "theta_1c_deg",     "theta_1s_deg",
+    "speed_m_per_s",      "theta_0_deg",      "theta_1c_deg",     "theta_1s_deg",
     "pitch_attitude_deg", "roll_attitude_deg", "theta_0T_deg", "main_rotor_power_w",
     "tail_rotor_power_w", "main_rotor_thrust_n", "tail_rotor_thrust_n", "residual_force_n",
     "residual_moment_n_m", "converged"};
@@ -69,70 +73,94 @@ std::vector<double> TrimRow(const trim::TrimResult& r) {
   return row;
 }
 
+common::ExitCode RunSweep(const AircraftOptions& aircraft, double from, double to, double step,
+                          const std::string& out, const std::string& plot);
+
 }  // namespace
 
-trim::TrimResult TrimOrExit(const vehicle::Helicopter& h, const vehicle::Environment& env,
-                            const trim::TrimCondition& condition, const trim::TrimConfig& config,
-                            bool print_log) {
-  const trim::TrimResult r = trim::CalcTrim(h, env, condition, config);
+bool ReportTrim(const trim::TrimResult& r, bool print_log) {
   if (print_log) {
     for (const auto& it : r.log)
       std::printf("  iteration %2d: |F| = %10.3f N, |M| = %10.3f N m\n", it.iteration,
                   it.force_error, it.moment_error);
   }
   PrintTrim(r);
-  if (!r.converged) {
-    std::fprintf(stderr, "hfm: trim failed: %s\n", r.message.c_str());
-    std::exit(3);
-  }
-  return r;
+  if (!r.converged) std::fprintf(stderr, "hfm: trim failed: %s\n", r.message.c_str());
+  return r.converged;
 }
 
-void DeclareTrim(io::CommandSet& set) {
-  io::Command& c = set.Add("trim", "Trim straight flight (Newton, seed eq. (5)-(8))");
-  AddAircraftOptions(c);
-  c.AddDouble("speed-mps", "ground speed along the heading [m/s]", common::Range::Closed(0.0, 90.0),
-              0.0);
-  c.AddDouble("climb-mps", "climb rate, positive up [m/s]", common::Range::Closed(-15.0, 15.0), 0.0);
-  c.AddDouble("heading-deg", "heading [deg]", common::Range::Closed(-360.0, 360.0), 0.0);
-  c.AddPath("out", "write the trim result as a one-row CSV file");
-  c.AddFlag("log", "print the Newton iteration log");
+Command AddTrim(CLI::App& app) {
+  struct Options {
+    AircraftOptions aircraft;
+    double speed_m_per_s{0.0}, climb_rate_m_per_s{0.0}, heading_deg{0.0};
+    std::string out;
+    bool log{false};
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* c = app.add_subcommand("trim", "Trim straight flight (Newton, seed eq. (5)-(8))");
+  c->footer(cli::ExitCodeHelp());
+  AddAircraftOptions(*c, o->aircraft);
+  cli::AddNumber(*c, "--speed-m-per-s", o->speed_m_per_s, "ground speed along the heading [m/s]",
+                 common::Range::Closed(0.0, 90.0));
+  cli::AddNumber(*c, "--climb-rate-m-per-s", o->climb_rate_m_per_s,
+                 "climb rate, positive up [m/s]", common::Range::Closed(-15.0, 15.0));
+  cli::AddNumber(*c, "--heading-deg", o->heading_deg, "heading [deg]",
+                 common::Range::Closed(-360.0, 360.0));
+  c->add_option("--out", o->out, "write the trim result as a one-row CSV file")->type_name("FILE");
+  c->add_flag("--log", o->log, "print the Newton iteration log");
+  return {c, [o] {
+            const vehicle::Helicopter h = vehicle::Helicopter::FromFile(o->aircraft.aircraft);
+            trim::TrimCondition cond;
+            cond.speed = o->speed_m_per_s;
+            cond.climb_rate = o->climb_rate_m_per_s;
+            cond.heading = common::DegToRad(o->heading_deg);
+            const trim::TrimResult r = trim::CalcTrim(h, o->aircraft.environment(), cond,
+                                                      o->aircraft.trim_config());
+            if (!ReportTrim(r, o->log)) return common::ExitCode::kNotConverged;
+            if (!o->out.empty()) {
+              common::CsvWriter csv(o->out, kTrimColumns);
+              csv.WriteRow(TrimRow(r));
+              std::printf("wrote %s\n", o->out.c_str());
+            }
+            return common::ExitCode::kSuccess;
+          }};
 }
 
-int RunTrim(const io::ParsedArgs& args) {
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(args.GetString("aircraft"));
-  trim::TrimCondition cond;
-  cond.speed = args.GetDouble("speed-mps");
-  cond.climb_rate = args.GetDouble("climb-mps");
-  cond.heading = common::DegToRad(args.GetDouble("heading-deg"));
-  const trim::TrimResult r =
-      TrimOrExit(h, ReadEnvironment(args), cond, ReadTrimConfig(args), args.GetFlag("log"));
-  if (auto out = args.GetOptionalString("out")) {
-    common::CsvWriter csv(*out, kTrimColumns);
-    csv.WriteRow(TrimRow(r));
-    std::printf("wrote %s\n", out->c_str());
-  }
-  return 0;
+Command AddSweep(CLI::App& app) {
+  struct Options {
+    AircraftOptions aircraft;
+    double from_m_per_s{0.0}, to_m_per_s{60.0}, step_m_per_s{5.0};
+    std::string out, plot;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* c =
+      app.add_subcommand("sweep", "Trim over a range of speeds (controls, attitudes, power)");
+  c->footer(cli::ExitCodeHelp());
+  AddAircraftOptions(*c, o->aircraft);
+  cli::AddNumber(*c, "--from-m-per-s", o->from_m_per_s, "first speed [m/s]",
+                 common::Range::Closed(0.0, 90.0));
+  cli::AddNumber(*c, "--to-m-per-s", o->to_m_per_s, "last speed [m/s]",
+                 common::Range::Closed(0.0, 90.0));
+  cli::AddNumber(*c, "--step-m-per-s", o->step_m_per_s, "speed step [m/s]",
+                 common::Range::OpenClosed(0.0, 90.0));
+  c->add_option("--out", o->out, "CSV file of the sweep")->type_name("FILE")->required();
+  c->add_option("--plot", o->plot, "PNG plot of the sweep")->type_name("FILE");
+  return {c, [o] { return RunSweep(o->aircraft, o->from_m_per_s, o->to_m_per_s,
+                                    o->step_m_per_s, o->out, o->plot); }};
 }
 
-void DeclareSweep(io::CommandSet& set) {
-  io::Command& c = set.Add("sweep", "Trim over a range of speeds (controls, attitudes, power)");
-  AddAircraftOptions(c);
-  c.AddDouble("from-mps", "first speed [m/s]", common::Range::Closed(0.0, 90.0), 0.0);
-  c.AddDouble("to-mps", "last speed [m/s]", common::Range::Closed(0.0, 90.0), 60.0);
-  c.AddDouble("step-mps", "speed step [m/s]", common::Range::OpenClosed(0.0, 90.0), 5.0);
-  c.AddPath("out", "CSV file of the sweep").Required();
-  c.AddPath("plot", "PNG plot of the sweep");
-}
+namespace {
 
-int RunSweep(const io::ParsedArgs& args) {
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(args.GetString("aircraft"));
-  const vehicle::Environment env = ReadEnvironment(args);
-  const trim::TrimConfig config = ReadTrimConfig(args);
-  const double from = args.GetDouble("from-mps"), to = args.GetDouble("to-mps"),
-               step = args.GetDouble("step-mps");
-  if (to < from) throw common::InputError("hfm sweep: --to-mps must not be less than --from-mps");
-  common::CsvWriter csv(args.GetString("out"), kTrimColumns);
+common::ExitCode RunSweep(const AircraftOptions& aircraft, double from, double to, double step,
+                          const std::string& out, const std::string& plot) {
+  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(aircraft.aircraft);
+  const vehicle::Environment env = aircraft.environment();
+  const trim::TrimConfig config = aircraft.trim_config();
+  if (to < from)
+    throw common::InputError("hfm sweep: --to-m-per-s " + common::FormatDouble(to) +
+                             " must not be less than --from-m-per-s " +
+                             common::FormatDouble(from));
+  common::CsvWriter csv(out, kTrimColumns);
   ProgressReporter progress("sweep");
   trim::TrimResult previous;
   bool have_previous = false;
@@ -156,8 +184,8 @@ int RunSweep(const io::ParsedArgs& args) {
     progress.Report(static_cast<double>(i + 1) / n);
   }
   progress.Done();
-  std::printf("wrote %s\n", args.GetString("out").c_str());
-  if (auto plot = args.GetOptionalString("plot")) {
+  std::printf("wrote %s\n", out.c_str());
+  if (!plot.empty()) {
     common::Figure fig;
     fig.title = "Sea King trim sweep (straight and level)";
     fig.cols = 2;
@@ -186,10 +214,12 @@ int RunSweep(const io::ParsedArgs& args) {
     fig.AddSubplot("trim residual", xl, "|F| [N], |M| [N m]")
         .AddSeries(speed, column(11), "|F|")
         .AddSeries(speed, column(12), "|M|");
-    common::RenderPng(fig, *plot);
-    std::printf("wrote %s\n", plot->c_str());
+    common::RenderPng(fig, plot);
+    std::printf("wrote %s\n", plot.c_str());
   }
-  return failures == 0 ? 0 : 3;
+  return failures == 0 ? common::ExitCode::kSuccess : common::ExitCode::kNotConverged;
 }
+
+}  // namespace
 
 }  // namespace hfm::apps

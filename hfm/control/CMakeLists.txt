@@ -8,4 +8,6 @@ target_sources(hfm PRIVATE
   trajectory.cc
   gain_schedule.cc
   ads33.cc
-  autopilot.cc)
+  autopilot.cc
+  autopilot_weights.cc
+  autopilot_flight.cc)

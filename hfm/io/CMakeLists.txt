@@ -1,4 +1,3 @@
 # hfm::io: the hand-written JSON and command-line parsers, on their way out (issue 9).
 target_sources(hfm PRIVATE
-  command_line.cc
   json.cc)

@@ -1,31 +1,77 @@
-# End-to-end checks of the command-line programs (exit codes and messages).
+# End-to-end checks of the command-line programs (exit codes and messages, common::ExitCode:
+# 0 success, 2 bad input, 3 not converged) and unit tests of apps/cli.
 set(aircraft ${PROJECT_SOURCE_DIR}/examples/aircraft/sea_king_mk50.cfg)
-add_test(NAME "apps: hfm --help lists the commands" COMMAND hfm_cli --help)
-set_tests_properties("apps: hfm --help lists the commands" PROPERTIES
-  PASS_REGULAR_EXPRESSION "trim.*sweep.*fly")
-add_test(NAME "apps: hfm fly --help documents the options" COMMAND hfm_cli fly --help)
-set_tests_properties("apps: hfm fly --help documents the options" PROPERTIES
-  PASS_REGULAR_EXPRESSION "--speed-mps.*--out")
-# A misspelt option is refused (exit code 2) with a suggestion.
-add_test(NAME "apps: hfm trim refuses a misspelt option"
+
+add_executable(app_cli_test cli_test.cc)
+target_link_libraries(app_cli_test PRIVATE app_cli skdi_test_main skdi_warnings)
+catch_discover_tests(app_cli_test TEST_PREFIX "apps.cli: "
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# --help on the program and on every subcommand: exit 0, the options with their units, the
+# required ones marked, and the exit-code table.
+add_test(NAME "apps: hfm --help lists the commands and the exit codes" COMMAND hfm_cli --help)
+set_tests_properties("apps: hfm --help lists the commands and the exit codes" PROPERTIES
+  PASS_REGULAR_EXPRESSION "trim.*sweep.*fly.*linearize.*lqr.*Exit codes:.*2 bad input.*3 not converged")
+foreach(pair
+    "trim|--aircraft FILE REQUIRED.*--integrator TEXT:rk4.heun2.ab2=rk4.*--speed-m-per-s FLOAT:NUMBER in .0, 90.=0.*--climb-rate-m-per-s.*Exit codes"
+    "sweep|--aircraft FILE REQUIRED.*--from-m-per-s.*--to-m-per-s.*--step-m-per-s.*--out FILE REQUIRED"
+    "fly|--azimuth-step-deg.*--speed-m-per-s.*--duration-s.*--out PREFIX REQUIRED.*--trajectory.*--schedule-speeds-m-per-s.*=10"
+    "linearize|--aircraft FILE REQUIRED.*--speed-m-per-s.*--out FILE REQUIRED"
+    "lqr|--model FILE REQUIRED.*--weights FILE.*Exit codes")
+  string(REPLACE "|" ";" pair "${pair}")
+  list(GET pair 0 command)
+  list(GET pair 1 regex)
+  add_test(NAME "apps: hfm ${command} --help documents the options" COMMAND hfm_cli ${command} --help)
+  set_tests_properties("apps: hfm ${command} --help documents the options" PROPERTIES
+    PASS_REGULAR_EXPRESSION "${regex}")
+endforeach()
+
+# Bad command lines exit 2 (ExitCode::kBadInput) with a message naming the option and the value.
+function(hfm_bad_input name args expect)
+  add_test(NAME "apps: hfm ${name}"
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hfm_cli> "-DARGS=${args}" -DEXPECT_CODE=2
+    "-DEXPECT_TEXT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+endfunction()
+hfm_bad_input("trim refuses a number with trailing characters"
+  "trim|--aircraft|${aircraft}|--speed-m-per-s|1abc" "--speed-m-per-s|'1abc'|expected a number in [0, 90]")
+hfm_bad_input("trim refuses nan"
+  "trim|--aircraft|${aircraft}|--speed-m-per-s|nan" "--speed-m-per-s|'nan'|expected a number in [0, 90]")
+hfm_bad_input("trim refuses an out-of-range speed"
+  "trim|--aircraft|${aircraft}|--speed-m-per-s|120" "--speed-m-per-s|'120'|expected a number in [0, 90]")
+hfm_bad_input("trim refuses a misspelt option with a suggestion"
+  "trim|--aircraft|${aircraft}|--sped-m-per-s|10"
+  "--sped-m-per-s|10|did you mean '--speed-m-per-s'?")
+hfm_bad_input("trim refuses the old option spelling --speed-mps"
+  "trim|--aircraft|${aircraft}|--speed-mps|10" "--speed-mps|did you mean '--speed-m-per-s'?")
+hfm_bad_input("trim names a missing required option" "trim|--speed-m-per-s|10" "--aircraft is required")
+hfm_bad_input("trim refuses an azimuth step that does not divide 360 deg"
+  "trim|--aircraft|${aircraft}|--azimuth-step-deg|7" "--azimuth-step-deg|7 deg|divides 360 deg")
+hfm_bad_input("trim refuses an unknown integrator"
+  "trim|--aircraft|${aircraft}|--integrator|rk5" "--integrator|'rk5'|rk4|heun2|ab2|did you mean 'rk4'?")
+hfm_bad_input("fly refuses a bad schedule-speed list"
+  "fly|--aircraft|${aircraft}|--trajectory|descent|--out|x|--schedule-speeds-m-per-s|5,,10"
+  "--schedule-speeds-m-per-s|'5,,10'|item ''|comma-separated")
+hfm_bad_input("refuses an unknown command" "tirm|--aircraft|${aircraft}" "unknown command 'tirm'|did you mean 'trim'?")
+hfm_bad_input("trim names a missing aircraft file"
+  "trim|--aircraft|/nonexistent/heli.cfg" "/nonexistent/heli.cfg")
+# A trim that does not converge exits 3 (ExitCode::kNotConverged): hover with a 15 m/s climb
+# is beyond the Sea King's power (10 deg steps to keep the 30 Newton iterations short).
+add_test(NAME "apps: hfm trim exits 3 when the trim does not converge"
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hfm_cli>
-  "-DARGS=trim|--aircraft|${aircraft}|--sped-mps|10" -DEXPECT_CODE=2 -DEXPECT_TEXT=speed-mps
+  "-DARGS=trim|--aircraft|${aircraft}|--climb-rate-m-per-s|15|--azimuth-step-deg|10"
+  -DEXPECT_CODE=3 "-DEXPECT_TEXT=hfm: trim failed: not converged after 30 iterations"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
-# A missing aircraft file is refused (exit code 2) naming the file.
-add_test(NAME "apps: hfm trim names a missing aircraft file"
-  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hfm_cli>
-  "-DARGS=trim|--aircraft|/nonexistent/heli.cfg" -DEXPECT_CODE=2 -DEXPECT_TEXT=/nonexistent/heli.cfg
-  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+
 # A short flight end to end: CSV written with the named columns.
 add_test(NAME "apps: hfm fly writes its time histories"
-  COMMAND hfm_cli fly --aircraft ${aircraft} --speed-mps 10 --duration-s 0.5 --azimuth-step-deg 5
-          --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/fly_smoke)
+  COMMAND hfm_cli fly --aircraft ${aircraft} --speed-m-per-s 10 --duration-s 0.5
+          --azimuth-step-deg 5 --no-plots --out ${CMAKE_CURRENT_BINARY_DIR}/fly_smoke)
 set_tests_properties("apps: hfm fly writes its time histories" PROPERTIES
   PASS_REGULAR_EXPRESSION "wrote .*fly_smoke.csv \\(125 samples\\)")
 # Linearise, then design an LQR gain for the written model file (two programs, one file).
 add_test(NAME "apps: hfm linearize writes a model that hfm lqr reads"
   COMMAND ${CMAKE_COMMAND} -DHFM=$<TARGET_FILE:hfm_cli> -DAIRCRAFT=${aircraft}
-  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sea_king_10mps.json
+  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sea_king_10_m_per_s.json
   -DWEIGHTS=${PROJECT_SOURCE_DIR}/examples/autopilot/sea_king_lqr_pi.cfg
   -P ${CMAKE_CURRENT_SOURCE_DIR}/linearize_then_lqr.cmake)
 # The autopilot flies the seed's 10 m descent and completes it within 8 s.

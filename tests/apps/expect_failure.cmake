@@ -1,13 +1,16 @@
 # Runs PROGRAM with ARGS (a |-separated list) and checks that it exits with EXPECT_CODE and that its
-# stderr contains EXPECT_TEXT.
+# stderr contains each of EXPECT_TEXT (a |-separated list: e.g. the option and the value).
 string(REPLACE "|" ";" ARGS "${ARGS}")
+string(REPLACE "|" ";" EXPECT_TEXT "${EXPECT_TEXT}")
 execute_process(COMMAND ${PROGRAM} ${ARGS} RESULT_VARIABLE code OUTPUT_VARIABLE out
                 ERROR_VARIABLE err)
 if(NOT code EQUAL ${EXPECT_CODE})
   message(FATAL_ERROR "expected exit code ${EXPECT_CODE}, got ${code}\nstdout: ${out}\nstderr: ${err}")
 endif()
-string(FIND "${err}" "${EXPECT_TEXT}" pos)
-if(pos EQUAL -1)
-  message(FATAL_ERROR "stderr does not mention '${EXPECT_TEXT}':\n${err}")
-endif()
+foreach(text IN LISTS EXPECT_TEXT)
+  string(FIND "${err}" "${text}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "stderr does not mention '${text}':\n${err}")
+  endif()
+endforeach()
 message(STATUS "ok: exit code ${code}; ${err}")

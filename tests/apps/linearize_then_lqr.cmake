@@ -1,6 +1,6 @@
 # hfm linearize -> JSON model file -> hfm lqr: the gain must be printed, the Riccati residual
 # small and every closed-loop eigenvalue in the left half plane.
-execute_process(COMMAND ${HFM} linearize --aircraft ${AIRCRAFT} --speed-mps 10 --out ${OUT}
+execute_process(COMMAND ${HFM} linearize --aircraft ${AIRCRAFT} --speed-m-per-s 10 --out ${OUT}
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "hfm linearize failed (${code}):\n${out}\n${err}")

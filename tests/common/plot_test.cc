@@ -32,11 +32,17 @@ Figure MakeFigure() {
   }
   Figure fig;
   fig.title = "Deck landing (pilot's view)";
-  fig.AddSubplot("forward speed", "time [s]", "u_mps [m/s]")
+  fig.AddSubplot("forward speed", "time [s]", "u_m_per_s [m/s]")
       .AddSeries(t, u, "simulation")
       .AddTarget(t, u_cmd, "command")
       .SetBand(t, lo, hi, "tolerance +-0.5 m/s");
-  fig.AddSubplot("pitch attitude", "time [s]", "theta [deg]").AddSeries(t, theta, "theta_deg");
+  std::vector<double> lo2 = lo, hi2 = hi;
+  for (auto& v : lo2) v = -4.0;
+  for (auto& v : hi2) v = -2.0;
+  fig.AddSubplot("pitch attitude", "time [s]", "theta [deg]")
+      .AddSeries(t, theta, "theta_deg")
+      .AddBand(t, lo2, hi2, "adequate +-1 deg", "#ff7f0e")
+      .AddBand(t, lo, hi, "desired", "#2ca02c");
   return fig;
 }
 
@@ -58,6 +64,13 @@ TEST_CASE("plot: renders a PNG with stacked subplots, band and dashed target", "
   CHECK(std::filesystem::exists(dir.path / "landing.gp"));
   CHECK_THAT(common::ReadTextFile((dir.path / "landing.gp").string()),
              Contains("noenhanced") && Contains("dashtype 2") && Contains("filledcurves"));
+  // Three bands (one grey, then two coloured ones in the order added), each its own block.
+  const std::string gp = common::ReadTextFile((dir.path / "landing.gp").string());
+  CHECK_THAT(gp, Contains("index 0 using 1:2:3 with filledcurves") &&
+                     Contains("linecolor rgb '#7f7f7f' title 'tolerance +-0.5 m/s'") &&
+                     Contains("linecolor rgb '#ff7f0e' title 'adequate +-1 deg'") &&
+                     Contains("linecolor rgb '#2ca02c' title 'desired'"));
+  CHECK(gp.find("'adequate +-1 deg'") < gp.find("'desired'"));
 
   fig.cols = 2;  // grid layout
   const std::string grid_png = (dir.path / "grid.png").string();

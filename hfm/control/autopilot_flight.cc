@@ -1,0 +1,121 @@
+#include "hfm/control/autopilot_flight.h"
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include "common/units.h"
+#include "hfm/control/autopilot.h"
+#include "hfm/dynamics/rigid_body.h"
+#include "hfm/linear/linearize.h"
+#include "hfm/sim/integrator.h"
+#include "hfm/sim/simulation.h"
+
+namespace hfm::control {
+
+AutopilotManoeuvre MakeAutopilotManoeuvre(const std::string& name_or_file) {
+  LandingManoeuvreConfig landing;
+  if (name_or_file == "lateral-reposition") {
+    landing.station_B = Eigen::Vector3d(0, 0, -25);
+    return {name_or_file, MakeLateralRepositionTrajectory(landing),
+            ads33::MakeLateralRepositionSpec(), landing.start_delay};
+  }
+  if (name_or_file == "descent") {
+    landing.station_B = Eigen::Vector3d(0, -18, -25);
+    return {name_or_file, MakeDescentTrajectory(landing), ads33::MakeDescentSpec(),
+            landing.start_delay};
+  }
+  if (name_or_file == "landing")
+    return {name_or_file, MakeLandingTrajectory(landing), std::nullopt, landing.start_delay};
+  return {name_or_file, ReadTrajectoryFile(name_or_file), std::nullopt, landing.start_delay};
+}
+
+GainScheduleDesign DesignGainSchedule(const vehicle::Helicopter& helicopter,
+                                      const vehicle::Environment& env,
+                                      const AutopilotFlightConfig& config, double heading,
+                                      const std::function<void(double)>& progress) {
+  if (config.schedule_speeds.empty())
+    throw std::invalid_argument("DesignGainSchedule: no schedule speeds");
+  GainScheduleDesign design;
+  linear::LinearizeConfig lc;
+  lc.azimuth_step = config.trim.azimuth_step;
+  lc.method = config.trim.method;
+  const std::size_t n = config.schedule_speeds.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    trim::TrimCondition cond;
+    cond.speed = config.schedule_speeds[i];
+    cond.heading = heading;
+    design.trims.push_back(trim::CalcTrim(helicopter, env, cond, config.trim));
+    if (!design.trims.back().converged) return design;
+    design.models.push_back(linear::CalcLinearModel(helicopter, env, design.trims.back(), lc));
+    if (progress) progress(static_cast<double>(i + 1) / static_cast<double>(n));
+  }
+  design.schedule = CalcGainSchedule(design.models,
+                                     Eigen::MatrixXd(config.weights.q_diagonal.asDiagonal()),
+                                     Eigen::MatrixXd(config.weights.r_diagonal.asDiagonal()));
+  return design;
+}
+
+const std::vector<std::string>& AutopilotTargetChannelNames() {
+  static const std::vector<std::string> names = {"target_x_e_m", "target_y_e_m", "target_z_e_m",
+                                                 "target_psi_deg"};
+  return names;
+}
+
+AutopilotFlight FlyAutopilot(const vehicle::Helicopter& helicopter,
+                             const vehicle::Environment& env, const AutopilotFlightConfig& config,
+                             const GainScheduleDesign& design, const AutopilotManoeuvre& manoeuvre,
+                             const std::function<void(double)>& progress) {
+  if (!design.converged())
+    throw std::invalid_argument("FlyAutopilot: the gain-schedule design did not converge");
+  const Trajectory& traj = manoeuvre.trajectory;
+  const GainSchedule& schedule = *design.schedule;
+  const AutopilotWeights& w = config.weights;
+
+  // Start trimmed at the trajectory's start, at the speed nearest to it.
+  const TrajectorySample start = traj.Evaluate(traj.start_time());
+  const int first = schedule.FindNearestIndex(start.v_E.head<2>().norm());
+  const trim::TrimResult& trim0 = design.trims[static_cast<std::size_t>(first)];
+  PiAugmentationConfig pi = w.pi;
+  pi.u_min = trim0.controls - Eigen::Vector4d::Constant(w.control_authority);
+  pi.u_max = trim0.controls + Eigen::Vector4d::Constant(w.control_authority);
+  const double dt = sim::CalcTimeStep(helicopter, config.trim.azimuth_step);
+  const auto& mr = helicopter.main_rotor().config();
+  const Autopilot ap(schedule, pi, traj, BladePassageFilter(12, mr.num_blades, mr.rotor_speed, dt));
+  Eigen::VectorXd x = trim0.state;
+  x.segment<3>(dynamics::kXe) = start.p_E;
+  AutopilotState aps = ap.MakeState(x.head<12>());
+  sim::StateIntegrator integrator(helicopter, env, config.trim.method);
+  sim::IntegratorMemory memory;
+  vehicle::Evaluation ev;
+
+  AutopilotFlight flight;
+  flight.dt = dt;
+  flight.history.names = sim::OutputChannelNames();
+  for (const std::string& c : AutopilotTargetChannelNames()) flight.history.names.push_back(c);
+  std::vector<double> row;
+  const double t0 = traj.start_time(), t1 = traj.end_time();
+  const auto steps = static_cast<std::int64_t>(std::llround((t1 - t0) / dt));
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    const double t = t0 + static_cast<double>(k) * dt;
+    const AutopilotOutput out = ap.Update(t, x.head<12>(), &aps);
+    const Eigen::VectorXd u = out.command.u;
+    const Eigen::VectorXd x_start = x;
+    integrator.Step(dt, u, &x, &memory, &ev);
+    aps.integrator += dt * out.command.integratorDt;
+    sim::CalcOutputChannels(helicopter, t, x_start, u, ev, &row);
+    const TrajectorySample ref = traj.Evaluate(t);
+    row.insert(row.end(), {ref.p_E.x(), ref.p_E.y(), ref.p_E.z(), common::RadToDeg(ref.psi)});
+    flight.history.AddRow(row);
+    flight.flown.time.push_back(t);
+    flight.flown.p_E.push_back(x_start.segment<3>(dynamics::kXe));
+    flight.flown.psi.push_back(x_start[dynamics::kPsi]);
+    if (progress && k % 360 == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
+  }
+  if (manoeuvre.spec)
+    flight.checks = ads33::CheckMte(*manoeuvre.spec, traj, flight.flown,
+                                    manoeuvre.evaluation_start, t1);
+  return flight;
+}
+
+}  // namespace hfm::control
