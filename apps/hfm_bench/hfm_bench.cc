@@ -20,8 +20,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <fstream>
 #include <random>
 #include <string>
@@ -29,6 +27,7 @@
 
 #include <Eigen/Core>
 
+#include "apps/cli/cli.h"
 #include "common/units.h"
 #include "hfm/sim/integrator.h"
 #include "hfm/sim/simulation.h"
@@ -83,38 +82,23 @@ struct Options {
   bool skip_hover_trim = false;
 };
 
-void PrintUsage() {
-  std::printf(
-      "usage: hfm_bench [--aircraft FILE] [--duration-s T] [--eval-seconds S] [--no-hover-trim]\n"
-      "                 [--print-derivatives N] [--profile-evaluations N]\n"
-      "  --aircraft FILE         aircraft file (default: the Sea King Mk50 in the source tree)\n"
-      "  --duration-s T          simulated time of each free-flight run [s] (default 2)\n"
-      "  --eval-seconds S        time spent measuring the evaluation rate [s] (default 2)\n"
-      "  --no-hover-trim         skip timing the hover trim\n"
-      "  --print-derivatives N   print xDt on N seeded random states and exit (equality checks)\n"
-      "  --profile-evaluations N only N model evaluations on seeded random states (callgrind)\n");
-}
-
-Options ParseOptions(int argc, char** argv) {
-  Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument("option " + a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--aircraft") o.aircraft = value();
-    else if (a == "--duration-s") o.duration = std::stod(value());
-    else if (a == "--eval-seconds") o.eval_seconds = std::stod(value());
-    else if (a == "--print-derivatives") o.print_derivatives = std::stoi(value());
-    else if (a == "--profile-evaluations") o.profile_evaluations = std::stoi(value());
-    else if (a == "--no-hover-trim") o.skip_hover_trim = true;
-    else if (a == "--help" || a == "-h") { PrintUsage(); std::exit(0); }
-    else throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-  }
-  if (!(o.duration > 0.0) || !(o.eval_seconds > 0.0))
-    throw std::invalid_argument("--duration-s and --eval-seconds must be > 0");
-  return o;
+void AddOptions(CLI::App& app, Options& o) {
+  app.add_option("--aircraft", o.aircraft,
+                 "aircraft file (default: the Sea King Mk50 in the source tree)")
+      ->type_name("FILE")
+      ->capture_default_str();
+  cli::AddNumber(app, "--duration-s", o.duration, "simulated time of each free-flight run [s]",
+                 common::Range::OpenClosed(0.0, 600.0));
+  cli::AddNumber(app, "--eval-seconds", o.eval_seconds,
+                 "wall time spent measuring the evaluation rate [s]",
+                 common::Range::OpenClosed(0.0, 600.0));
+  app.add_flag("--no-hover-trim", o.skip_hover_trim, "skip timing the hover trim");
+  cli::AddInteger(app, "--print-derivatives", o.print_derivatives,
+                  "print xDt on N seeded random states and exit (equality checks); 0: off", 0,
+                  1000000);
+  cli::AddInteger(app, "--profile-evaluations", o.profile_evaluations,
+                  "only N model evaluations on seeded random states (callgrind); 0: off", 0,
+                  2000000000);
 }
 
 // Seeded random states around a plausible flight condition: the whole state vector is
@@ -153,7 +137,7 @@ std::vector<StateAndControls> MakeRandomStates(const Helicopter& h,
   return out;
 }
 
-int PrintDerivatives(const Helicopter& h, const hfm::vehicle::Environment& env, int count) {
+void PrintDerivatives(const Helicopter& h, const hfm::vehicle::Environment& env, int count) {
   const int n = h.num_states();
   Eigen::VectorXd xDt;
   int k = 0;
@@ -167,11 +151,10 @@ int PrintDerivatives(const Helicopter& h, const hfm::vehicle::Environment& env, 
                 ev.main_rotor.thrust, ev.main_rotor.power, ev.tail_rotor.thrust,
                 ev.tail_rotor.power);
   }
-  return 0;
 }
 
 // Only model evaluations on the random states (a short, fixed workload for callgrind).
-int ProfileEvaluations(const Helicopter& h, const hfm::vehicle::Environment& env, int count) {
+void ProfileEvaluations(const Helicopter& h, const hfm::vehicle::Environment& env, int count) {
   const std::vector<StateAndControls> states = MakeRandomStates(h, env, 20);
   Eigen::VectorXd xDt;
   hfm::vehicle::Evaluation ev;
@@ -182,21 +165,39 @@ int ProfileEvaluations(const Helicopter& h, const hfm::vehicle::Environment& env
     checksum += xDt[0];
   }
   std::printf("%d evaluations, checksum %.17g\n", count, checksum);
-  return 0;
 }
 
 struct Timed {
   double wall{}, cpu{};
 };
 
+common::ExitCode Bench(const Options& opt);
+
 }  // namespace
 
-int main(int argc, char** argv) try {
-  const Options opt = ParseOptions(argc, argv);
+int main(int argc, char** argv) {
+  CLI::App app{"hfm_bench: single-threaded performance figures of the standalone flight model "
+               "(prints figures; not a test)",
+               "hfm_bench"};
+  app.footer(cli::ExitCodeHelp());
+  Options opt;
+  AddOptions(app, opt);
+  return cli::Run(app, argc, argv, [&] { return Bench(opt); });
+}
+
+namespace {
+
+common::ExitCode Bench(const Options& opt) {
   const Helicopter h = Helicopter::FromFile(opt.aircraft);
   const hfm::vehicle::Environment env;
-  if (opt.print_derivatives > 0) return PrintDerivatives(h, env, opt.print_derivatives);
-  if (opt.profile_evaluations > 0) return ProfileEvaluations(h, env, opt.profile_evaluations);
+  if (opt.print_derivatives > 0) {
+    PrintDerivatives(h, env, opt.print_derivatives);
+    return common::ExitCode::kSuccess;
+  }
+  if (opt.profile_evaluations > 0) {
+    ProfileEvaluations(h, env, opt.profile_evaluations);
+    return common::ExitCode::kSuccess;
+  }
 
   const auto& mr = h.main_rotor().config();
   const auto& tr = h.tail_rotor().config();
@@ -303,8 +304,7 @@ int main(int argc, char** argv) try {
               "time to trim, 10 m/s (rk4, 1 deg)", t_fwd.wall, t_fwd.cpu, fwd.log.size(),
               fwd.model_evaluations);
   std::printf("\n  load average at end %s (checksum %.6g keeps the work observable)\n", LoadAverage().c_str(), checksum);
-  return 0;
-} catch (const std::exception& e) {
-  std::fprintf(stderr, "hfm_bench: error: %s\n", e.what());
-  return 1;
+  return common::ExitCode::kSuccess;
 }
+
+}  // namespace

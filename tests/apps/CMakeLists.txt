@@ -80,3 +80,16 @@ add_test(NAME "apps: hfm fly --trajectory descent completes within 8 s"
           --out ${CMAKE_CURRENT_BINARY_DIR}/descent)
 set_tests_properties("apps: hfm fly --trajectory descent completes within 8 s" PROPERTIES
   PASS_REGULAR_EXPRESSION "completion time: [0-7]\\.[0-9]+ s .*: desired")
+
+# hfm_bench: the same command-line rules (apps/cli).
+add_test(NAME "apps: hfm_bench --help documents the options" COMMAND hfm_bench --help)
+set_tests_properties("apps: hfm_bench --help documents the options" PROPERTIES
+  PASS_REGULAR_EXPRESSION "--duration-s FLOAT:NUMBER in .0, 600.=2.*--print-derivatives INT.*Exit codes")
+add_test(NAME "apps: hfm_bench refuses a number with trailing characters"
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hfm_bench> "-DARGS=--duration-s|1abc"
+  -DEXPECT_CODE=2 "-DEXPECT_TEXT=--duration-s|'1abc'|expected a number in (0, 600]"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+add_test(NAME "apps: hfm_bench prints the derivatives on seeded states"
+  COMMAND hfm_bench --print-derivatives 1)
+set_tests_properties("apps: hfm_bench prints the derivatives on seeded states" PROPERTIES
+  PASS_REGULAR_EXPRESSION "state 0\n +0 u +[-0-9.e]+\n")
