@@ -56,7 +56,7 @@ CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> column_na
     if (!IsColumnName(name))
       throw std::invalid_argument("CsvWriter '" + path + "': invalid column name '" + name +
                                   "'; expected letters, digits and '_' ending in a unit, e.g. "
-                                  "u_mps");
+                                  "u_m_per_s");
     if (std::find(column_names_.begin(), column_names_.begin() + static_cast<long>(i), name) !=
         column_names_.begin() + static_cast<long>(i))
       throw std::invalid_argument("CsvWriter '" + path + "': duplicate column name '" + name + "'");
@@ -157,7 +157,7 @@ CsvTable CsvTable::ParseString(std::string_view text, std::string source_name) {
     begin = end + 1;
   }
   if (lines.empty() || Trim(lines[0]).empty())
-    throw InputError(src + ":1: missing header row; expected column names such as time_s,u_mps");
+    throw InputError(src + ":1: missing header row; expected column names such as time_s,u_m_per_s");
   const auto header = SplitFields(lines[0]);
   for (std::size_t j = 0; j < header.size(); ++j) {
     std::string name = Trim(header[j]);

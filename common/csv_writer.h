@@ -1,4 +1,4 @@
-// Time-history CSV files: a header row of unit-bearing column names (time_s,u_mps,theta_deg)
+// Time-history CSV files: a header row of unit-bearing column names (time_s,u_m_per_s,theta_deg)
 // followed by one row of numbers per sample.
 //
 // CsvWriter writes each row with a single write() system call straight to the file (no
@@ -77,7 +77,7 @@ class CsvTable {
   int num_rows() const { return num_rows_; }
   bool HasColumn(const std::string& name) const;
   /// Values of a column; throws InputError ("file: no column 'u_mp'; did you mean
-  /// 'u_mps'? columns: ...") if absent.
+  /// 'u_m_per_s'? columns: ...") if absent.
   const std::vector<double>& Column(const std::string& name) const;
   Eigen::VectorXd ColumnVector(const std::string& name) const;
 

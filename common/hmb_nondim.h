@@ -73,7 +73,7 @@ struct HmbReference {
 
   // ---- SI -> non-dimensional (T is double or an Eigen vector) ----
   template <class T> T NondimLength(const T& x_m) const { return x_m / length; }
-  template <class T> T NondimVelocity(const T& v_mps) const { return v_mps / velocity; }
+  template <class T> T NondimVelocity(const T& v_m_per_s) const { return v_m_per_s / velocity; }
   template <class T> T NondimTime(const T& t_s) const { return t_s / time(); }
   template <class T> T NondimAngularRate(const T& w_radps) const { return w_radps / angular_rate(); }
   template <class T> T NondimForce(const T& f_n) const { return f_n / force(); }

@@ -13,7 +13,7 @@
 //   RenderPng(fig, "out/landing.png");
 //
 // Subplots are stacked one per row (cols = 1) or laid out on a rows x cols grid, filled row by
-// row. Text is shown literally (no gnuplot "enhanced" markup, so u_mps stays u_mps).
+// row. Text is shown literally (no gnuplot "enhanced" markup, so u_m_per_s stays u_m_per_s).
 // Non-finite values are left out of the line (gap).
 #pragma once
 

@@ -13,7 +13,7 @@ out_dir="${1:-$repo_root/out}"
 mkdir -p "$out_dir"
 hfm="$build_dir/apps/hfm/hfm"
 aircraft="$repo_root/examples/aircraft/sea_king_mk50.cfg"
-"$hfm" fly --aircraft "$aircraft" --speed-mps 10 --manoeuvre collective-pullup \
+"$hfm" fly --aircraft "$aircraft" --speed-m-per-s 10 --manoeuvre collective-pullup \
   --duration-s 6 --out "$out_dir/pullup"
 "$hfm" fly --aircraft "$aircraft" --trajectory lateral-reposition --autopilot lqr \
   --out "$out_dir/lateral_reposition"

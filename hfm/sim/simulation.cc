@@ -54,7 +54,7 @@ double CollectivePullup::CalcDeltaCollective(double t) const {
 const std::vector<std::string>& OutputChannelNames() {
   static const std::vector<std::string> names = {
       "time_s",          "x_e_m",          "y_e_m",          "z_e_m",
-      "u_mps",           "v_mps",          "w_mps",          "p_deg_per_s",
+      "u_m_per_s",       "v_m_per_s",      "w_m_per_s",      "p_deg_per_s",
       "q_deg_per_s",     "r_deg_per_s",    "phi_deg",        "theta_deg",
       "psi_deg",         "theta_0_deg",    "theta_1c_deg",   "theta_1s_deg",
       "theta_0T_deg",    "main_Fx_B_n",    "main_Fy_B_n",    "main_Fz_B_n",

@@ -36,7 +36,7 @@ TEST_CASE("csv: rows written are read back exactly, by column name", "[csv]") {
   TempDir dir("hfm_io_csv");
   const std::string path = dir / "run.csv";
   {
-    CsvWriter w(path, {"time_s", "u_mps", "theta_deg"});
+    CsvWriter w(path, {"time_s", "u_m_per_s", "theta_deg"});
     for (int i = 0; i < 100; ++i) {
       const double t = 0.01 * i;
       w.WriteRow({t, 10.0 + std::sin(t), -1.0 / 3.0 * t});
@@ -51,14 +51,14 @@ TEST_CASE("csv: rows written are read back exactly, by column name", "[csv]") {
     longer << 3.0, 0.0, 0.0, 9.0, 9.0;
     w.WriteRow(longer.head(3));
   }
-  CHECK(common::ReadTextFile(path).substr(0, 23) == "time_s,u_mps,theta_deg\n");
+  CHECK(common::ReadTextFile(path).substr(0, 27) == "time_s,u_m_per_s,theta_deg\n");
   const CsvTable t = CsvTable::ReadFile(path);
-  CHECK(t.column_names() == std::vector<std::string>{"time_s", "u_mps", "theta_deg"});
+  CHECK(t.column_names() == std::vector<std::string>{"time_s", "u_m_per_s", "theta_deg"});
   REQUIRE(t.num_rows() == 103);
   for (int i = 0; i < 100; ++i) {
     const double time = 0.01 * i;
     CHECK(t.Column("time_s")[static_cast<std::size_t>(i)] == time);  // exact round trip
-    CHECK(t.Column("u_mps")[static_cast<std::size_t>(i)] == 10.0 + std::sin(time));
+    CHECK(t.Column("u_m_per_s")[static_cast<std::size_t>(i)] == 10.0 + std::sin(time));
     CHECK(t.Column("theta_deg")[static_cast<std::size_t>(i)] == -1.0 / 3.0 * time);
   }
   CHECK(t.ColumnVector("theta_deg")[100] == 1e-300);
@@ -101,23 +101,23 @@ TEST_CASE("csv: a writer killed mid-run leaves only complete rows", "[csv]") {
 }
 
 TEST_CASE("csv: reader errors name file, line and column", "[csv]") {
-  CHECK(ErrorOf([] { CsvTable::ParseString("time_s,u_mps\n0,1\n0.1,abc\n", "r.csv"); }) ==
-        "r.csv:3: column 2 'u_mps': 'abc' is not a number");
-  CHECK(ErrorOf([] { CsvTable::ParseString("time_s,u_mps\n0,1\n0.1\n", "r.csv"); }) ==
+  CHECK(ErrorOf([] { CsvTable::ParseString("time_s,u_m_per_s\n0,1\n0.1,abc\n", "r.csv"); }) ==
+        "r.csv:3: column 2 'u_m_per_s': 'abc' is not a number");
+  CHECK(ErrorOf([] { CsvTable::ParseString("time_s,u_m_per_s\n0,1\n0.1\n", "r.csv"); }) ==
         "r.csv:3: row has 1 fields, expected 2 (one per header column)");
   CHECK(ErrorOf([] { CsvTable::ParseString("time_s,,u\n", "r.csv"); }) ==
         "r.csv:1: column 2: empty column name");
   CHECK(ErrorOf([] { CsvTable::ParseString("a_s,a_s\n", "r.csv"); }) ==
         "r.csv:1: column 2: duplicate column name 'a_s'");
   CHECK(ErrorOf([] { CsvTable::ParseString("", "r.csv"); }) ==
-        "r.csv:1: missing header row; expected column names such as time_s,u_mps");
+        "r.csv:1: missing header row; expected column names such as time_s,u_m_per_s");
   CHECK(ErrorOf([] { CsvTable::ParseString("t_s\n1\n\n2\n", "r.csv"); }) ==
         "r.csv:3: empty line inside the table");
-  const CsvTable t = CsvTable::ParseString("time_s, u_mps\r\n0, 1\r\n1,nan\n\n", "r.csv");
+  const CsvTable t = CsvTable::ParseString("time_s, u_m_per_s\r\n0, 1\r\n1,nan\n\n", "r.csv");
   CHECK(t.num_rows() == 2);
-  CHECK(std::isnan(t.Column("u_mps")[1]));
-  CHECK(ErrorOf([&] { t.Column("u_mp"); }) ==
-        "r.csv: no column 'u_mp'; did you mean 'u_mps'?; columns: time_s, u_mps");
+  CHECK(std::isnan(t.Column("u_m_per_s")[1]));
+  CHECK(ErrorOf([&] { t.Column("u_m_per"); }) ==
+        "r.csv: no column 'u_m_per'; did you mean 'u_m_per_s'?; columns: time_s, u_m_per_s");
   CHECK_THAT(ErrorOf([&] { CsvTable::ReadFile("/nonexistent/x.csv"); }),
              Contains("'/nonexistent/x.csv'"));
 }
@@ -126,7 +126,7 @@ TEST_CASE("csv: writer misuse and unwritable paths", "[csv]") {
   TempDir dir("hfm_io_csv_misuse");
   CHECK_THROWS_AS(CsvWriter(dir / "a.csv", {"time_s", "time_s"}), std::invalid_argument);
   CHECK_THROWS_AS(CsvWriter(dir / "a.csv", {"time s"}), std::invalid_argument);
-  CsvWriter w(dir / "b.csv", {"time_s", "u_mps"});
+  CsvWriter w(dir / "b.csv", {"time_s", "u_m_per_s"});
   CHECK_THROWS_WITH(w.WriteRow({1.0}), Contains("row has 1 values, expected 2"));
   CHECK_THAT(ErrorOf([&] { CsvWriter(dir / "no/such/dir.csv", {"t_s"}); }),
              Contains("cannot create CSV file '") && Contains("No such file or directory"));
