@@ -10,4 +10,8 @@ target_sources(hfm PRIVATE
   ads33.cc
   autopilot.cc
   autopilot_weights.cc
-  autopilot_flight.cc)
+  autopilot_flight.cc
+  lqr_file.cc)
+# lqr_file.cc writes JSON with nlohmann-json (header only; not part of hfm's interface).
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(hfm PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
