@@ -17,6 +17,7 @@
 #include "hfm/control/autopilot_flight.h"
 #include "hfm/control/autopilot_weights.h"
 #include "hfm/control/lqr.h"
+#include "hfm/control/lqr_file.h"
 #include "hfm/linear/linearize.h"
 #include "hfm/sim/integrator.h"
 #include "progress.h"
@@ -239,7 +240,7 @@ Command AddLinearize(CLI::App& app) {
 
 Command AddLqr(CLI::App& app) {
   struct Options {
-    std::string model, weights;
+    std::string model, weights, out;
   };
   auto o = std::make_shared<Options>();
   CLI::App* c =
@@ -252,6 +253,10 @@ Command AddLqr(CLI::App& app) {
                 "weights file with [lqr] q_diagonal and r_diagonal (see "
                 "examples/autopilot/sea_king_lqr_pi.cfg); default: the Sea King weights, for "
                 "models with 12 states and 4 controls")
+      ->type_name("FILE");
+  c->add_option("--out", o->out,
+                "write the result as JSON (format hfm-lqr-result: K, P, closed-loop "
+                "eigenvalues, residual; full precision)")
       ->type_name("FILE");
   return {c, [o] {
             const linear::LinearModel model = linear::ReadLinearModelFile(o->model);
@@ -271,6 +276,10 @@ Command AddLqr(CLI::App& app) {
             const Eigen::MatrixXd R = w.r_diagonal.asDiagonal();
             const control::LqrResult r = control::CalcLqr(model.A(), model.B(), Q, R);
             PrintLqr(r, model);
+            if (!o->out.empty()) {
+              control::WriteLqrResultFile(r, model, o->out);
+              std::printf("wrote %s\n", o->out.c_str());
+            }
             return common::ExitCode::kSuccess;
           }};
 }

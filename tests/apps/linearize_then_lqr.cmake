@@ -1,5 +1,6 @@
 # hfm linearize -> JSON model file -> hfm lqr: the gain must be printed, the Riccati residual
-# small and every closed-loop eigenvalue in the left half plane.
+# small and every closed-loop eigenvalue in the left half plane; hfm lqr --out writes K (4 x 12),
+# P (12 x 12) and the 12 eigenvalues as JSON at full precision.
 execute_process(COMMAND ${HFM} linearize --aircraft ${AIRCRAFT} --speed-m-per-s 10 --out ${OUT}
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
@@ -8,7 +9,8 @@ endif()
 if(NOT out MATCHES "phugoid|Dutch roll|subsidence")
   message(FATAL_ERROR "hfm linearize did not name the modes:\n${out}")
 endif()
-execute_process(COMMAND ${HFM} lqr --model ${OUT} --weights ${WEIGHTS}
+file(REMOVE ${OUT}.lqr.json)
+execute_process(COMMAND ${HFM} lqr --model ${OUT} --weights ${WEIGHTS} --out ${OUT}.lqr.json
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "hfm lqr failed (${code}):\n${out}\n${err}")
@@ -28,4 +30,22 @@ foreach(e ${eigenvalues})
     message(FATAL_ERROR "unstable closed-loop eigenvalue ${e}:\n${out}")
   endif()
 endforeach()
+file(READ ${OUT}.lqr.json json)
+string(JSON format GET "${json}" format)
+string(JSON k_rows LENGTH "${json}" K)
+string(JSON k_cols LENGTH "${json}" K 0)
+string(JSON p_rows LENGTH "${json}" P)
+string(JSON n_eig LENGTH "${json}" closed_loop_eigenvalues)
+if(NOT format STREQUAL "hfm-lqr-result" OR NOT k_rows EQUAL 4 OR NOT k_cols EQUAL 12
+   OR NOT p_rows EQUAL 12 OR NOT n_eig EQUAL 12)
+  message(FATAL_ERROR "${OUT}.lqr.json: format '${format}', K ${k_rows} x ${k_cols}, P ${p_rows} rows, "
+                      "${n_eig} eigenvalues; expected hfm-lqr-result, 4 x 12, 12, 12")
+endif()
+# Full precision in the file (more than the 6 significant digits printed).
+string(JSON k00 GET "${json}" K 0 0)
+string(REGEX REPLACE "[-+.]|e.*" "" digits "${k00}")
+string(LENGTH "${digits}" n_digits)
+if(n_digits LESS 12)
+  message(FATAL_ERROR "K[0][0] = ${k00} in ${OUT}.lqr.json is not at full precision")
+endif()
 message(STATUS "${out}")
