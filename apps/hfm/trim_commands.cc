@@ -153,13 +153,13 @@ namespace {
 
 common::ExitCode RunSweep(const AircraftOptions& aircraft, double from, double to, double step,
                           const std::string& out, const std::string& plot) {
-  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(aircraft.aircraft);
-  const vehicle::Environment env = aircraft.environment();
-  const trim::TrimConfig config = aircraft.trim_config();
   if (to < from)
     throw common::InputError("hfm sweep: --to-m-per-s " + common::FormatDouble(to) +
                              " must not be less than --from-m-per-s " +
                              common::FormatDouble(from));
+  const vehicle::Helicopter h = vehicle::Helicopter::FromFile(aircraft.aircraft);
+  const vehicle::Environment env = aircraft.environment();
+  const trim::TrimConfig config = aircraft.trim_config();
   common::CsvWriter csv(out, kTrimColumns);
   ProgressReporter progress("sweep");
   trim::TrimResult previous;

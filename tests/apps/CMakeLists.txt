@@ -51,6 +51,9 @@ hfm_bad_input("trim refuses an unknown integrator"
 hfm_bad_input("fly refuses a bad schedule-speed list"
   "fly|--aircraft|${aircraft}|--trajectory|descent|--out|x|--schedule-speeds-m-per-s|5,,10"
   "--schedule-speeds-m-per-s|'5,,10'|item ''|comma-separated")
+hfm_bad_input("sweep refuses a last speed below the first"
+  "sweep|--aircraft|${aircraft}|--from-m-per-s|20|--to-m-per-s|10|--out|x.csv"
+  "--to-m-per-s 10 must not be less than --from-m-per-s 20")
 hfm_bad_input("refuses an unknown command" "tirm|--aircraft|${aircraft}" "unknown command 'tirm'|did you mean 'trim'?")
 hfm_bad_input("trim names a missing aircraft file"
   "trim|--aircraft|/nonexistent/heli.cfg" "/nonexistent/heli.cfg")
