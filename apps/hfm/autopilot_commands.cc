@@ -251,7 +251,7 @@ Command AddLqr(CLI::App& app) {
       ->required();
   c->add_option("--weights", o->weights,
                 "weights file with [lqr] q_diagonal and r_diagonal (see "
-                "examples/autopilot/sea_king_lqr_pi.cfg); default: the Sea King weights, for "
+                "examples/autopilot/sea_king_lqr_pi.toml); default: the Sea King weights, for "
                 "models with 12 states and 4 controls")
       ->type_name("FILE");
   c->add_option("--out", o->out,
@@ -291,7 +291,7 @@ void AddAutopilotFlightOptions(CLI::App& c, AutopilotFlightOptions& o) {
       ->type_name("NAME|FILE");
   cli::AddChoice(c, "--autopilot", o.autopilot, "pilot model for --trajectory", {"lqr"});
   c.add_option("--autopilot-config", o.autopilot_config,
-               "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.cfg); default: "
+               "LQR weights and PI gains (examples/autopilot/sea_king_lqr_pi.toml); default: "
                "the Sea King weights")
       ->type_name("FILE");
   cli::AddNumberList(c, "--schedule-speeds-m-per-s", o.schedule_speeds_m_per_s,

@@ -4,7 +4,7 @@
 //   hfm fly    --aircraft FILE --out PREFIX          fly a manoeuvre, CSV + PNG output
 //   hfm fly    --aircraft FILE --trajectory descent --out PREFIX   autopilot flight
 //   hfm linearize --aircraft FILE --out m.json       linear model about a trim
-//   hfm lqr    --model m.json [--weights w.cfg]      LQR gain for any linear model
+//   hfm lqr    --model m.json [--weights w.toml]      LQR gain for any linear model
 // Exit codes (common::ExitCode, through cli::Run): 0 success, 2 bad input (the message names
 // what and why), 3 trim not converged, 1 any other failure.
 #include <vector>

@@ -15,7 +15,7 @@ namespace hfm::apps {
 
 void AddAircraftOptions(CLI::App& c, AircraftOptions& o) {
   c.add_option("--aircraft", o.aircraft,
-               "aircraft file (e.g. examples/aircraft/sea_king_mk50.cfg)")
+               "aircraft file (e.g. examples/aircraft/sea_king_mk50.toml)")
       ->type_name("FILE")
       ->required();
   cli::AddNumber(c, "--altitude-m", o.altitude_m, "ISA altitude of the earth-frame origin [m]",

@@ -1,5 +1,5 @@
 // The LQR weights and PI gains of the autopilot (seed Section 3.2, eq. (20)-(23)), read from an
-// autopilot file such as examples/autopilot/sea_king_lqr_pi.cfg:
+// autopilot file such as examples/autopilot/sea_king_lqr_pi.toml:
 //
 //   [lqr]
 //   q_diagonal = 0.25, 0.25, ...   # one weight >= 0 per state of the linear model
@@ -25,7 +25,7 @@ struct AutopilotWeights {
   double control_authority{};      ///< Control range about the trim controls [rad].
 };
 
-/// The Sea King weights, those of examples/autopilot/sea_king_lqr_pi.cfg (12 states: u v w p q r
+/// The Sea King weights, those of examples/autopilot/sea_king_lqr_pi.toml (12 states: u v w p q r
 /// x_e y_e z_e Phi Theta Psi; 4 controls).
 AutopilotWeights MakeSeaKingAutopilotWeights();
 

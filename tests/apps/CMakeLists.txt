@@ -1,6 +1,6 @@
 # End-to-end checks of the command-line programs (exit codes and messages, common::ExitCode:
 # 0 success, 2 bad input, 3 not converged) and unit tests of apps/cli.
-set(aircraft ${PROJECT_SOURCE_DIR}/examples/aircraft/sea_king_mk50.cfg)
+set(aircraft ${PROJECT_SOURCE_DIR}/examples/aircraft/sea_king_mk50.toml)
 
 add_executable(app_cli_test cli_test.cc)
 target_link_libraries(app_cli_test PRIVATE app_cli skdi_test_main skdi_warnings)
@@ -56,7 +56,7 @@ hfm_bad_input("sweep refuses a last speed below the first"
   "--to-m-per-s 10 must not be less than --from-m-per-s 20")
 hfm_bad_input("refuses an unknown command" "tirm|--aircraft|${aircraft}" "unknown command 'tirm'|did you mean 'trim'?")
 hfm_bad_input("trim names a missing aircraft file"
-  "trim|--aircraft|/nonexistent/heli.cfg" "/nonexistent/heli.cfg")
+  "trim|--aircraft|/nonexistent/heli.toml" "/nonexistent/heli.toml")
 # A trim that does not converge exits 3 (ExitCode::kNotConverged): hover with a 15 m/s climb
 # is beyond the Sea King's power (10 deg steps to keep the 30 Newton iterations short).
 add_test(NAME "apps: hfm trim exits 3 when the trim does not converge"
@@ -75,7 +75,7 @@ set_tests_properties("apps: hfm fly writes its time histories" PROPERTIES
 add_test(NAME "apps: hfm linearize writes a model that hfm lqr reads"
   COMMAND ${CMAKE_COMMAND} -DHFM=$<TARGET_FILE:hfm_cli> -DAIRCRAFT=${aircraft}
   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/sea_king_10_m_per_s.json
-  -DWEIGHTS=${PROJECT_SOURCE_DIR}/examples/autopilot/sea_king_lqr_pi.cfg
+  -DWEIGHTS=${PROJECT_SOURCE_DIR}/examples/autopilot/sea_king_lqr_pi.toml
   -P ${CMAKE_CURRENT_SOURCE_DIR}/linearize_then_lqr.cmake)
 # The autopilot flies the seed's 10 m descent and completes it within 8 s.
 add_test(NAME "apps: hfm fly --trajectory descent completes within 8 s"

@@ -160,9 +160,9 @@ TEST_CASE("cli: --help exits 0; exceptions from the body map to 2 and 1", "[cli]
     std::cerr.rdbuf(old);
     return std::make_pair(code, err.str());
   };
-  const auto bad = run_throwing([] { throw common::InputError("a.cfg:3: key 'x': bad"); });
+  const auto bad = run_throwing([] { throw common::InputError("a.toml:3: key 'x': bad"); });
   CHECK(bad.first == 2);
-  CHECK(bad.second == "prog: error: a.cfg:3: key 'x': bad\n");
+  CHECK(bad.second == "prog: error: a.toml:3: key 'x': bad\n");
   const auto other = run_throwing([] { throw std::runtime_error("disk full"); });
   CHECK(other.first == 1);
   CHECK(other.second == "prog: error: disk full\n");

@@ -19,9 +19,9 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.cfg";
+const std::string kSeaKing = std::string(SKDI_SOURCE_DIR) + "/examples/aircraft/sea_king_mk50.toml";
 const std::string kWeights =
-    std::string(SKDI_SOURCE_DIR) + "/examples/autopilot/sea_king_lqr_pi.cfg";
+    std::string(SKDI_SOURCE_DIR) + "/examples/autopilot/sea_king_lqr_pi.toml";
 
 const hfm::vehicle::Helicopter& SeaKing() {
   static const hfm::vehicle::Helicopter h = hfm::vehicle::Helicopter::FromFile(kSeaKing);
@@ -45,20 +45,20 @@ TEST_CASE("autopilot weights: wrong counts, bad values and unknown keys name fil
           "[autopilot_flight]") {
   hfm::testing::TempDir dir("hfm_autopilot_weights");
   const auto write = [&](const std::string& text) {
-    const std::string path = dir / "w.cfg";
+    const std::string path = dir / "w.toml";
     common::WriteFileAtomically(path, text);
     return path;
   };
   const std::string short_q = write("[lqr]\nq_diagonal = [1.0, 2.0]\nr_diagonal = [1.0]\n");
   CHECK_THAT(hfm::testing::ErrorOf([&] { ReadAutopilotWeightsFile(short_q, 3, 1); }),
-             Contains("w.cfg") && Contains("q_diagonal") && Contains("3"));
+             Contains("w.toml") && Contains("q_diagonal") && Contains("3"));
   const std::string zero_r = write("[lqr]\nq_diagonal = [1.0]\nr_diagonal = [0.0]\n");
   CHECK_THAT(hfm::testing::ErrorOf([&] { ReadAutopilotWeightsFile(zero_r, 1, 1); }),
-             Contains("w.cfg") && Contains("r_diagonal"));
+             Contains("w.toml") && Contains("r_diagonal"));
   const std::string typo =
       write("[lqr]\nq_diagonal = [1.0]\nr_diagonal = [1.0]\nq_diagnal = [1.0]\n");
   CHECK_THAT(hfm::testing::ErrorOf([&] { ReadAutopilotWeightsFile(typo, 1, 1); }),
-             Contains("w.cfg") && Contains("q_diagnal"));
+             Contains("w.toml") && Contains("q_diagnal"));
   // Without [pi] the Sea King PI gains stay.
   const AutopilotWeights w =
       ReadAutopilotWeightsFile(write("[lqr]\nq_diagonal = [2.0]\nr_diagonal = [3.0]\n"), 1, 1);
@@ -80,8 +80,8 @@ TEST_CASE("autopilot manoeuvres: the seed's segments carry their ADS-33E spec; f
   CHECK(lateral.trajectory.Evaluate(0.0).p_E.z() == Approx(-25.0));
   CHECK(descent.trajectory.Evaluate(0.0).p_E.z() == Approx(-25.0));
   CHECK_FALSE(MakeAutopilotManoeuvre("landing").spec);
-  CHECK_THAT(hfm::testing::ErrorOf([] { MakeAutopilotManoeuvre("/nonexistent/path.cfg"); }),
-             Contains("/nonexistent/path.cfg"));
+  CHECK_THAT(hfm::testing::ErrorOf([] { MakeAutopilotManoeuvre("/nonexistent/path.toml"); }),
+             Contains("/nonexistent/path.toml"));
 }
 
 TEST_CASE("autopilot flight: misuse throws", "[autopilot_flight]") {
