@@ -43,9 +43,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/coupling/remote_loads_source.cc)
   target_sources(coupling PRIVATE coupling/remote_loads_source.cc)
 endif()
 
-# Benchmark (prints figures; not a test).
-add_executable(coupling_bench bench/coupling_bench.cc)
-target_link_libraries(coupling_bench PRIVATE coupling app_cli skdi_warnings)
 
 # hmb_coupling: the hmb CFD solver as a coupling.v1 server (hmb_server/coupling_server.h,
 # namespace hmb_server): the client's aircraft state moves the grid, each step returns the

@@ -14,7 +14,7 @@ target_include_directories(hfm PUBLIC
 target_compile_features(hfm PUBLIC cxx_std_20)
 set_target_properties(hfm PROPERTIES EXPORT_NAME hfm OUTPUT_NAME hfm)
 
-foreach(module core io atmosphere aero inflow dynamics rotor airframe loads vehicle sim trim linear control)
+foreach(module core atmosphere aero inflow dynamics rotor airframe loads vehicle sim trim linear control)
   add_subdirectory(${module})
 endforeach()
 

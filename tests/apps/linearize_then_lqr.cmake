@@ -1,6 +1,7 @@
 # hfm linearize -> JSON model file -> hfm lqr: the gain must be printed, the Riccati residual
-# small and every closed-loop eigenvalue in the left half plane.
-execute_process(COMMAND ${HFM} linearize --aircraft ${AIRCRAFT} --speed-mps 10 --out ${OUT}
+# small and every closed-loop eigenvalue in the left half plane; hfm lqr --out writes K (4 x 12),
+# P (12 x 12) and the 12 eigenvalues as JSON at full precision.
+execute_process(COMMAND ${HFM} linearize --aircraft ${AIRCRAFT} --speed-m-per-s 10 --out ${OUT}
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "hfm linearize failed (${code}):\n${out}\n${err}")
@@ -8,7 +9,8 @@ endif()
 if(NOT out MATCHES "phugoid|Dutch roll|subsidence")
   message(FATAL_ERROR "hfm linearize did not name the modes:\n${out}")
 endif()
-execute_process(COMMAND ${HFM} lqr --model ${OUT} --weights ${WEIGHTS}
+file(REMOVE ${OUT}.lqr.json)
+execute_process(COMMAND ${HFM} lqr --model ${OUT} --weights ${WEIGHTS} --out ${OUT}.lqr.json
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "hfm lqr failed (${code}):\n${out}\n${err}")
@@ -17,15 +19,41 @@ string(REGEX MATCH "Riccati residual / \\|Q\\| = ([0-9.e+-]+)" m "${out}")
 if(NOT m OR CMAKE_MATCH_1 GREATER 1e-6)
   message(FATAL_ERROR "Riccati residual missing or too large:\n${out}")
 endif()
-string(REGEX MATCHALL "\n +[-+0-9.]+ +[+-][0-9.]+i" eigenvalues "${out}")
-list(LENGTH eigenvalues n)
-if(NOT n EQUAL 12)
-  message(FATAL_ERROR "expected 12 closed-loop eigenvalues, found ${n}:\n${out}")
-endif()
-foreach(e ${eigenvalues})
-  string(REGEX MATCH "[-+0-9.]+" re "${e}")
+# One line per real root ("  -0.428") and per complex pair ("  -0.1 +- 0.53i"): a pair counts
+# twice, so the 12 states give 12 roots.
+string(REGEX REPLACE ".*closed-loop eigenvalues[^\n]*\n" "" roots_text "${out}")
+string(REGEX MATCHALL "  [-+0-9.e]+( [+]- [0-9.e+-]+i)?\n" roots "${roots_text}")
+set(n 0)
+foreach(root ${roots})
+  if(root MATCHES "[+]-")
+    math(EXPR n "${n} + 2")
+  else()
+    math(EXPR n "${n} + 1")
+  endif()
+  string(REGEX MATCH "[-+0-9.e]+" re "${root}")
   if(re GREATER_EQUAL 0)
-    message(FATAL_ERROR "unstable closed-loop eigenvalue ${e}:\n${out}")
+    message(FATAL_ERROR "unstable closed-loop eigenvalue ${root}:\n${out}")
   endif()
 endforeach()
+if(NOT n EQUAL 12)
+  message(FATAL_ERROR "expected 12 closed-loop eigenvalues (a pair counts twice), found ${n}:\n${out}")
+endif()
+file(READ ${OUT}.lqr.json json)
+string(JSON format GET "${json}" format)
+string(JSON k_rows LENGTH "${json}" K)
+string(JSON k_cols LENGTH "${json}" K 0)
+string(JSON p_rows LENGTH "${json}" P)
+string(JSON n_eig LENGTH "${json}" closed_loop_eigenvalues)
+if(NOT format STREQUAL "hfm-lqr-result" OR NOT k_rows EQUAL 4 OR NOT k_cols EQUAL 12
+   OR NOT p_rows EQUAL 12 OR NOT n_eig EQUAL 12)
+  message(FATAL_ERROR "${OUT}.lqr.json: format '${format}', K ${k_rows} x ${k_cols}, P ${p_rows} rows, "
+                      "${n_eig} eigenvalues; expected hfm-lqr-result, 4 x 12, 12, 12")
+endif()
+# Full precision in the file (more than the 6 significant digits printed).
+string(JSON k00 GET "${json}" K 0 0)
+string(REGEX REPLACE "[-+.]|e.*" "" digits "${k00}")
+string(LENGTH "${digits}" n_digits)
+if(n_digits LESS 12)
+  message(FATAL_ERROR "K[0][0] = ${k00} in ${OUT}.lqr.json is not at full precision")
+endif()
 message(STATUS "${out}")
