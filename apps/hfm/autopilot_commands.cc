@@ -2,6 +2,7 @@
 // The logic is in hfm::control (autopilot_flight.h, autopilot_weights.h); this file declares
 // the options and writes the output (CSV, plots, the ADS-33E check).
 #include <chrono>
+#include <initializer_list>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -48,14 +49,18 @@ void PrintLqr(const control::LqrResult& r, const linear::LinearModel& model) {
 const char* kDesiredColor = "#2ca02c";
 const char* kAdequateColor = "#ff7f0e";
 
+// One criterion's band: half-widths (SI) and the interval it was evaluated over.
 struct Limits {
-  std::optional<double> desired, adequate;  // half-widths, SI
+  std::optional<double> desired, adequate;
+  double start{}, end{};
 };
 
-Limits LimitsOf(const control::AutopilotManoeuvre& m, control::ads33::Quantity q) {
-  if (!m.spec) return {};
-  for (const auto& c : m.spec->criteria)
-    if (c.quantity == q) return {c.desired, c.adequate};
+// The band of the first checked criterion of one of `quantities` (none: no band).
+Limits LimitsOf(const std::vector<control::ads33::CriterionResult>& checks,
+                std::initializer_list<control::ads33::Quantity> quantities) {
+  for (const auto q : quantities)
+    for (const auto& c : checks)
+      if (c.quantity == q) return {c.desired, c.adequate, c.band_start_time, c.band_end_time};
   return {};
 }
 
@@ -73,16 +78,16 @@ HalfWidths Constant(const std::optional<double>& limit, std::size_t n) {
   return std::vector<double>(n, *limit);
 }
 
-// The bands centre +- half-width over the checked window (t >= window_start): adequate first,
+// The bands centre +- half-width over the criterion's interval [start, end]: adequate first,
 // desired over it.
 void AddBands(common::Subplot& plot, const std::vector<double>& t,
-              const std::vector<double>& centre, double window_start, const HalfWidths& desired,
-              const HalfWidths& adequate) {
+              const std::vector<double>& centre, double start, double end,
+              const HalfWidths& desired, const HalfWidths& adequate) {
   const auto add = [&](const HalfWidths& w, const char* label, const char* color) {
     if (!w) return;
     std::vector<double> x, lo, hi;
     for (std::size_t k = 0; k < t.size(); ++k) {
-      if (t[k] < window_start) continue;
+      if (t[k] < start || t[k] > end) continue;
       x.push_back(t[k]);
       lo.push_back(centre[k] - (*w)[k]);
       hi.push_back(centre[k] + (*w)[k]);
@@ -94,8 +99,8 @@ void AddBands(common::Subplot& plot, const std::vector<double>& t,
 }
 
 void AddBands(common::Subplot& plot, const std::vector<double>& t,
-              const std::vector<double>& centre, double window_start, const Limits& limits) {
-  AddBands(plot, t, centre, window_start, Constant(limits.desired, t.size()),
+              const std::vector<double>& centre, const Limits& limits) {
+  AddBands(plot, t, centre, limits.start, limits.end, Constant(limits.desired, t.size()),
            Constant(limits.adequate, t.size()));
 }
 
@@ -120,24 +125,27 @@ std::vector<double> Minus(std::vector<double> a, const std::vector<double>& b) {
   return a;
 }
 
-void PlotAutopilotFlight(const control::AutopilotManoeuvre& m, const sim::TimeHistory& history,
-                         const std::string& prefix) {
+void PlotAutopilotFlight(const control::AutopilotManoeuvre& m,
+                         const control::AutopilotFlight& flight, const std::string& prefix) {
+  const sim::TimeHistory& history = flight.history;
   using control::ads33::Quantity;
   const auto col = [&](const std::string& name, double scale = 1.0) {
     return history.Column(name, scale);
   };
   const auto t = col("time_s");
   const std::string xl = "time [s]";
-  const double t_window = m.evaluation_start;
+  // The bands of the manoeuvre's ADS-33E check, each over the interval it was evaluated on.
   // Position bands: the longitudinal and lateral limits are along and across the reference
   // heading; in x_e (north) and y_e (east) the band is the box's extent on that axis.
-  const Limits along = LimitsOf(m, Quantity::kLongitudinalError);
-  const Limits across = LimitsOf(m, Quantity::kLateralError);
-  const Limits altitude = LimitsOf(m, Quantity::kAltitudeError);
-  const Limits heading_deg = Scaled(LimitsOf(m, Quantity::kHeadingError), common::RadToDeg(1.0));
+  const auto& checks = flight.checks;
+  const Limits along = LimitsOf(checks, {Quantity::kLongitudinalError});
+  const Limits across = LimitsOf(checks, {Quantity::kLateralError});
+  const Limits altitude = LimitsOf(checks, {Quantity::kAltitudeError, Quantity::kEndAltitudeError});
+  const Limits heading_deg =
+      Scaled(LimitsOf(checks, {Quantity::kHeadingError}), common::RadToDeg(1.0));
   const auto psi_ref = col("target_psi_deg", common::DegToRad(1.0));
   const auto position_band = [&](common::Subplot& plot, const std::string& target, bool north) {
-    AddBands(plot, t, col(target), t_window,
+    AddBands(plot, t, col(target), along.start, along.end,
              BoxHalfWidths(psi_ref, along.desired, across.desired, north),
              BoxHalfWidths(psi_ref, along.adequate, across.adequate, north));
   };
@@ -157,13 +165,13 @@ void PlotAutopilotFlight(const control::AutopilotManoeuvre& m, const sim::TimeHi
   AddBands(fig.AddSubplot("(a) altitude", xl, "-z_e [m]")
                .AddSeries(t, col("z_e_m", -1.0), "altitude")
                .AddTarget(t, col("target_z_e_m", -1.0), "altitude target"),
-           t, col("target_z_e_m", -1.0), t_window, altitude);
+           t, col("target_z_e_m", -1.0), altitude);
   AddBands(fig.AddSubplot("(b) attitude (band: heading)", xl, "[deg]")
                .AddSeries(t, col("phi_deg"), "Phi")
                .AddSeries(t, col("theta_deg"), "Theta")
                .AddSeries(t, col("psi_deg"), "Psi")
                .AddTarget(t, col("target_psi_deg"), "Psi target"),
-           t, col("target_psi_deg"), t_window, heading_deg);
+           t, col("target_psi_deg"), heading_deg);
   fig.AddSubplot("(c) controls", xl, "[deg]")
       .AddSeries(t, col("theta_0_deg"), "theta_0")
       .AddSeries(t, col("theta_1c_deg"), "theta_1c")
@@ -189,15 +197,15 @@ void PlotAutopilotFlight(const control::AutopilotManoeuvre& m, const sim::TimeHi
   err.title = "Tracking errors (flown - target), bands: ADS-33E-PRF desired / adequate";
   AddBands(err.AddSubplot("along-track error (reference heading)", xl, "[m]")
                .AddSeries(t, e_along, "along track"),
-           t, zero, t_window, along);
+           t, zero, along);
   AddBands(err.AddSubplot("cross-track error", xl, "[m]").AddSeries(t, e_across, "cross track"),
-           t, zero, t_window, across);
+           t, zero, across);
   AddBands(err.AddSubplot("altitude error", xl, "[m]")
                .AddSeries(t, Minus(col("z_e_m", -1.0), col("target_z_e_m", -1.0)), "altitude"),
-           t, zero, t_window, altitude);
+           t, zero, altitude);
   AddBands(err.AddSubplot("heading error", xl, "[deg]")
                .AddSeries(t, Minus(col("psi_deg"), col("target_psi_deg")), "Psi"),
-           t, zero, t_window, heading_deg);
+           t, zero, heading_deg);
   common::RenderPng(err, prefix + "_errors.png");
   std::printf("wrote %s.png, %s_errors.png\n", prefix.c_str(), prefix.c_str());
 }
@@ -349,7 +357,7 @@ common::ExitCode RunAutopilotFlight(const AircraftOptions& aircraft,
     std::printf("%s:\n%s", manoeuvre.spec->name.c_str(),
                 control::ads33::FormatResults(flight.checks).c_str());
 
-  if (plots) PlotAutopilotFlight(manoeuvre, flight.history, prefix);
+  if (plots) PlotAutopilotFlight(manoeuvre, flight, prefix);
   return common::ExitCode::kSuccess;
 }
 

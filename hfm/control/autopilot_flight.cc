@@ -10,6 +10,7 @@
 #include "hfm/linear/linearize.h"
 #include "hfm/sim/integrator.h"
 #include "hfm/sim/simulation.h"
+#include "hfm/sim/simulation.h"
 
 namespace hfm::control {
 
@@ -79,14 +80,16 @@ AutopilotFlight FlyAutopilot(const vehicle::Helicopter& helicopter,
   PiAugmentationConfig pi = w.pi;
   pi.u_min = trim0.controls - Eigen::Vector4d::Constant(w.control_authority);
   pi.u_max = trim0.controls + Eigen::Vector4d::Constant(w.control_authority);
-  const double dt = sim::CalcTimeStep(helicopter, config.trim.azimuth_step);
+  sim::SimulationConfig stepping;
+  stepping.azimuth_step = config.trim.azimuth_step;
+  stepping.method = config.trim.method;
+  sim::Stepper stepper(helicopter, env, stepping);
+  const double dt = stepper.dt();
   const auto& mr = helicopter.main_rotor().config();
   const Autopilot ap(schedule, pi, traj, BladePassageFilter(12, mr.num_blades, mr.rotor_speed, dt));
   Eigen::VectorXd x = trim0.state;
   x.segment<3>(dynamics::kXe) = start.p_E;
   AutopilotState aps = ap.MakeState(x.head<12>());
-  sim::StateIntegrator integrator(helicopter, env, config.trim.method);
-  sim::IntegratorMemory memory;
   vehicle::Evaluation ev;
 
   AutopilotFlight flight;
@@ -96,12 +99,15 @@ AutopilotFlight FlyAutopilot(const vehicle::Helicopter& helicopter,
   std::vector<double> row;
   const double t0 = traj.start_time(), t1 = traj.end_time();
   const auto steps = static_cast<std::int64_t>(std::llround((t1 - t0) / dt));
-  for (std::int64_t k = 0; k <= steps; ++k) {
-    const double t = t0 + static_cast<double>(k) * dt;
-    const AutopilotOutput out = ap.Update(t, x.head<12>(), &aps);
+  // The state's clock runs from 0; the trajectory's from t0.
+  sim::SimulationState state = stepper.Start(x);
+  while (!sim::IsFinished(state, steps + 1)) {
+    const std::int64_t k = state.step;
+    const double t = t0 + state.t;
+    const AutopilotOutput out = ap.Update(t, state.x.head<12>(), &aps);
     const Eigen::VectorXd u = out.command.u;
-    const Eigen::VectorXd x_start = x;
-    integrator.Step(dt, u, &x, &memory, &ev);
+    const Eigen::VectorXd x_start = state.x;
+    stepper.Advance(&state, u, nullptr, &ev);
     aps.integrator += dt * out.command.integratorDt;
     sim::CalcOutputChannels(helicopter, t, x_start, u, ev, &row);
     const TrajectorySample ref = traj.Evaluate(t);
