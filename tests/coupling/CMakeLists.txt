@@ -1,6 +1,6 @@
 # Tests of coupling_proto (issue 4): every test starts a real second process.
 add_executable(coupling_test_peer coupling_test_peer.cc)
-target_link_libraries(coupling_test_peer PRIVATE coupling skdi_warnings)
+target_link_libraries(coupling_test_peer PRIVATE coupling app_cli skdi_warnings)
 
 file(GLOB coupling_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 add_executable(coupling_test ${coupling_test_sources})
@@ -29,4 +29,9 @@ catch_discover_tests(coupling_test TEST_PREFIX "coupling: "
 add_test(NAME "coupling: coupling_bench refuses a bad number"
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:coupling_bench> "-DARGS=--steps|1abc"
           -DEXPECT_CODE=2 "-DEXPECT_TEXT=coupling_bench: error: --steps: '1abc': expected an integer"
+          -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)
+# The test peer's command line (CLI11): a mode it does not serve exits 2 with the closest one.
+add_test(NAME "coupling: coupling_test_peer refuses an unknown mode"
+  COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:coupling_test_peer> "-DARGS=serve|--mode|hangg"
+          -DEXPECT_CODE=2 "-DEXPECT_TEXT=coupling_test_peer: error: --mode: 'hangg': expected one of normal|did you mean 'hang'?"
           -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)

@@ -1,8 +1,10 @@
 // The second process of the coupling tests. Usage:
-//   coupling_test_peer serve --endpoint E [--mode MODE] [--at-step K] [--step-ms MS]
+//   coupling_test_peer serve [--endpoint E] [--mode MODE] [--at-step K] [--step-ms MS]
 //                            [--hash H] [--dt DT] [--hello-timeout-s S] [--dir D]
 //                            [--execution inline|worker] [--report 1|0]
-//   coupling_test_peer client --endpoint E --steps N [--vanish-after K] [--hash H]
+//   coupling_test_peer client --endpoint E [--steps N] [--vanish-after K] [--hash H]
+// (CLI11 through apps/cli: every option typed and range-checked; an unknown option, a bad
+// number or a mode not listed below is a bad command line, exit 2.)
 // serve prints "LISTENING <endpoint>" on stdout once bound. MODE:
 //   normal        ServerSession with the analytic loads of test_support.h
 //   hang          like normal, but at step K the whole process stops (SIGSTOP): no heartbeats
@@ -13,20 +15,21 @@
 //                 a raw ROUTER that shakes hands correctly (version2: not even that) and then
 //                 answers every StepRequest with the named fault
 // Exit codes of serve (coupling::ToExitCode, common/exit_codes.h): 0 shutdown, 4 refused,
-// 5 client lost or aborted, 6 no client.
+// 5 client lost or aborted, 6 no client; of both: 2 bad command line.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
-#include <cstdio>
+#include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <string>
 #include <thread>
 #include <unistd.h>
+#include <vector>
 
+#include "apps/cli/cli.h"
 #include "coupling/client_session.h"
 #include "coupling/server_session.h"
 #include "test_support.h"
@@ -35,15 +38,32 @@ namespace {
 
 using namespace coupling;
 
-std::map<std::string, std::string> ParseArgs(int argc, char** argv) {
-  std::map<std::string, std::string> a;
-  for (int i = 2; i + 1 < argc; i += 2) a[argv[i]] = argv[i + 1];
-  return a;
-}
-std::string Get(const std::map<std::string, std::string>& a, const std::string& k, const std::string& def) {
-  auto it = a.find(k);
-  return it == a.end() ? def : it->second;
-}
+constexpr int kMaxInt = std::numeric_limits<int>::max();
+
+// The modes served by ServerSession; the others by the raw ROUTER of ServeRaw.
+const std::vector<std::string> kSessionModes = {"normal", "hang", "die"};
+const std::vector<std::string> kRawModes = {"nan",          "garbage",      "truncated",
+                                            "out-of-order", "missing-load", "version2"};
+
+struct ServeOptions {
+  std::string endpoint = "tcp://127.0.0.1:*";
+  std::string mode = "normal";
+  int at_step = -1;
+  int step_ms = 0;
+  int report = 1;
+  std::string hash = "sk-test-hash";
+  double dt = 0.01;
+  double hello_timeout_s = 30.0;
+  std::string dir = "/tmp";
+  std::string execution = "inline";
+};
+
+struct ClientOptions {
+  std::string endpoint;
+  int steps = 3;
+  int vanish_after = -1;
+  std::string hash = "sk-test-hash";
+};
 
 class TestHandler final : public StepHandler {
  public:
@@ -86,13 +106,13 @@ class TestHandler final : public StepHandler {
   std::string dir_;
 };
 
-int ServeRaw(const std::string& endpoint, const std::string& mode, const SessionAgreement& a) {
+common::ExitCode ServeRaw(const std::string& endpoint, const std::string& mode, const SessionAgreement& a) {
   Transport t(Transport::Role::kRouterBind, endpoint, TransportConfig{});
   std::cout << "LISTENING " << t.endpoint() << std::endl;
   const uint32_t version = mode == "version2" ? 2 : kProtocolVersion;
   for (;;) {
     Polled p = t.Poll(std::chrono::milliseconds(30000));
-    if (p.kind == Polled::Kind::kTimeout) return 6;
+    if (p.kind == Polled::Kind::kTimeout) return common::ExitCode::kNoPeer;
     if (p.kind != Polled::Kind::kMessage) continue;
     v1::Envelope req;
     if (!req.ParseFromString(p.payload)) continue;
@@ -120,7 +140,7 @@ int ServeRaw(const std::string& endpoint, const std::string& mode, const Session
         r.mutable_checkpoint_reply()->set_tag("unexpected");
       }
     } else if (req.has_abort() || req.has_shutdown()) {
-      return 5;
+      return common::ExitCode::kPeerLost;
     } else {
       continue;
     }
@@ -131,64 +151,81 @@ int ServeRaw(const std::string& endpoint, const std::string& mode, const Session
   }
 }
 
-int Serve(const std::map<std::string, std::string>& args) {
-  const std::string mode = Get(args, "--mode", "normal");
-  const SessionAgreement a = testing::MakeTestAgreement(Get(args, "--hash", "sk-test-hash"),
-                                                        std::stod(Get(args, "--dt", "0.01")));
-  const std::string endpoint = Get(args, "--endpoint", "tcp://127.0.0.1:*");
-  if (mode != "normal" && mode != "hang" && mode != "die") return ServeRaw(endpoint, mode, a);
+common::ExitCode Serve(const ServeOptions& o) {
+  const SessionAgreement a = testing::MakeTestAgreement(o.hash, o.dt);
+  if (std::find(kRawModes.begin(), kRawModes.end(), o.mode) != kRawModes.end())
+    return ServeRaw(o.endpoint, o.mode, a);
   ServerConfig cfg;
-  cfg.endpoint = endpoint;
+  cfg.endpoint = o.endpoint;
   cfg.identity = "coupling_test_peer";
   cfg.capabilities = {"checkpoint", "flow_samples"};
   cfg.agreement = a;
-  cfg.hello_timeout_s = std::stod(Get(args, "--hello-timeout-s", "30"));
+  cfg.hello_timeout_s = o.hello_timeout_s;
   cfg.reconnect_grace_s = 0.5;
-  cfg.step_execution = Get(args, "--execution", "inline") == "worker" ? StepExecution::kWorkerThread
-                                                                      : StepExecution::kInline;
+  cfg.step_execution = o.execution == "worker" ? StepExecution::kWorkerThread : StepExecution::kInline;
   ServerSession server(cfg);
   std::cout << "LISTENING " << server.endpoint() << std::endl;
-  TestHandler h(a, mode, std::stoll(Get(args, "--at-step", "-1")), std::stoi(Get(args, "--step-ms", "0")),
-                Get(args, "--report", "1") == "1",
-                Get(args, "--dir", "/tmp"));
-  return common::ToInt(ToExitCode(server.Run(h)));
+  TestHandler h(a, o.mode, o.at_step, o.step_ms, o.report == 1, o.dir);
+  return ToExitCode(server.Run(h));
 }
 
-int Client(const std::map<std::string, std::string>& args) {
+common::ExitCode Client(const ClientOptions& o) {
   ClientConfig cfg;
-  cfg.endpoint = Get(args, "--endpoint", "");
+  cfg.endpoint = o.endpoint;
   cfg.identity = "coupling_test_peer client";
-  cfg.agreement = testing::MakeTestAgreement(Get(args, "--hash", "sk-test-hash"));
+  cfg.agreement = testing::MakeTestAgreement(o.hash);
   ClientSession c(cfg);
   c.Connect();
-  const int steps = std::stoi(Get(args, "--steps", "3"));
-  const int vanish = std::stoi(Get(args, "--vanish-after", "-1"));
-  for (int i = 0; i < steps; ++i) {
-    if (i == vanish) {
+  for (int i = 0; i < o.steps; ++i) {
+    if (i == o.vanish_after) {
       std::cout << "VANISHING after " << i << " steps" << std::endl;
       std::_Exit(0);  // no destructors: no Abort, no Shutdown, the socket just closes
     }
     c.Step(testing::MakeTestInput(i));
   }
   c.Shutdown();
-  return 0;
+  return common::ExitCode::kSuccess;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: coupling_test_peer serve|client [--key value ...]\n");
-    return 2;
-  }
-  try {
-    const auto args = ParseArgs(argc, argv);
-    if (std::strcmp(argv[1], "serve") == 0) return Serve(args);
-    if (std::strcmp(argv[1], "client") == 0) return Client(args);
-    std::fprintf(stderr, "coupling_test_peer: unknown command '%s'; use serve or client\n", argv[1]);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "coupling_test_peer: %s\n", e.what());
-    return 1;
-  }
+  CLI::App app{"The second process of the coupling tests (tests/coupling).", "coupling_test_peer"};
+  app.footer(cli::ExitCodeHelp());
+  app.require_subcommand(1);
+
+  ServeOptions serve;
+  CLI::App* serve_command = app.add_subcommand(
+      "serve", "A coupling server (ServerSession, or a raw ROUTER with a fault); prints LISTENING <endpoint>");
+  serve_command->add_option("--endpoint", serve.endpoint, "ZeroMQ endpoint to bind")->capture_default_str();
+  std::vector<std::string> modes = kSessionModes;
+  modes.insert(modes.end(), kRawModes.begin(), kRawModes.end());
+  cli::AddChoice(*serve_command, "--mode", serve.mode,
+                 "normal, hang or die: a ServerSession; the others: a raw ROUTER answering each "
+                 "StepRequest with that fault",
+                 modes);
+  cli::AddInteger(*serve_command, "--at-step", serve.at_step,
+                  "the step at which hang stops (SIGSTOP) or die kills (SIGKILL) the process; -1 never",
+                  -1, kMaxInt);
+  cli::AddInteger(*serve_command, "--step-ms", serve.step_ms, "each step sleeps this long [ms]", 0, 3600000);
+  cli::AddInteger(*serve_command, "--report", serve.report,
+                  "1: report progress every 50 ms of a step's sleep; 0: never", 0, 1);
+  serve_command->add_option("--hash", serve.hash, "the agreement's aircraft hash")->capture_default_str();
+  cli::AddNumber(*serve_command, "--dt", serve.dt, "the agreement's time step [s]", common::Range::Positive());
+  cli::AddNumber(*serve_command, "--hello-timeout-s", serve.hello_timeout_s,
+                 "ServerConfig::hello_timeout_s [s]", common::Range::Positive());
+  serve_command->add_option("--dir", serve.dir, "folder of the checkpoint files")->capture_default_str();
+  cli::AddChoice(*serve_command, "--execution", serve.execution, "ServerConfig::step_execution",
+                 {"inline", "worker"});
+
+  ClientOptions client;
+  CLI::App* client_command =
+      app.add_subcommand("client", "A coupling client that steps, then shuts down (or vanishes)");
+  client_command->add_option("--endpoint", client.endpoint, "ZeroMQ endpoint of the server")->required();
+  cli::AddInteger(*client_command, "--steps", client.steps, "steps to run", 0, kMaxInt);
+  cli::AddInteger(*client_command, "--vanish-after", client.vanish_after,
+                  "exit (0) after this many steps without Shutdown or Abort; -1 never", -1, kMaxInt);
+  client_command->add_option("--hash", client.hash, "the agreement's aircraft hash")->capture_default_str();
+
+  return cli::Run(app, argc, argv, [&] { return serve_command->parsed() ? Serve(serve) : Client(client); });
 }

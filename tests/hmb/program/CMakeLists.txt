@@ -7,7 +7,7 @@ if(NOT TARGET hmb_app)
   return()
 endif()
 add_executable(hmb_csv_check csv_check.cc)
-target_link_libraries(hmb_csv_check PRIVATE skdi_warnings)
+target_link_libraries(hmb_csv_check PRIVATE app_cli common skdi_warnings)
 
 set(_hmb_prog_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set(_cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)
@@ -97,3 +97,24 @@ add_test(NAME hmb.program.plot3d_case
           ${_cases}/plot3d_ok.toml)
 set_tests_properties(hmb.program.plot3d_case PROPERTIES ENVIRONMENT "${_hmb_prog_env}"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} TIMEOUT 60 LABELS "hmb;mpi;program")
+# The CSV checker itself (CLI11 through apps/cli): a check that fails exits 1 naming the
+# file and why, a malformed file too (the line counted in the file), a bad number exits 2.
+function(hmb_csv_check_test name code args text)
+  add_test(NAME hmb.program.csv_check_${name}
+    COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hmb_csv_check> "-DARGS=${args}"
+            -DEXPECT_CODE=${code} "-DEXPECT_TEXT=${text}"
+            -P ${PROJECT_SOURCE_DIR}/tests/apps/expect_failure.cmake)
+  set_tests_properties(hmb.program.csv_check_${name} PROPERTIES TIMEOUT 30 LABELS "hmb;program")
+endfunction()
+set(_csv ${CMAKE_CURRENT_SOURCE_DIR}/data)
+hmb_csv_check_test(fails 1 "columns|${_csv}/commented.csv|step|time_nd"
+  "csv_check: ${_csv}/commented.csv: header is 'step,time_nd,lid_force_nd_x,', expected 'step,time_nd,'")
+hmb_csv_check_test(sign_fails 1 "sign|${_csv}/commented.csv|lid_force_nd_x|pos"
+  "lid_force_nd_x = -0.500000, expected pos")
+hmb_csv_check_test(no_column 1 "compare|${_csv}/commented.csv|${_csv}/commented.csv|0|0|lid_force_nd_y"
+  "no column 'lid_force_nd_y'; did you mean 'lid_force_nd_x'?")
+hmb_csv_check_test(malformed 1 "rows|${_csv}/short_row.csv|2"
+  "short_row.csv:3: row has 2 fields, expected 3|line 1 is the header, line 2 of the file")
+hmb_csv_check_test(bad_number 2 "rows|${_csv}/commented.csv|2x"
+  "csv_check: error: N: '2x': expected an integer in [0, 1000000000]")
+hmb_csv_check_test(bad_sign 2 "sign|${_csv}/commented.csv|lid_force_nd_x|negative" "SIGN: 'negative': expected one of neg")

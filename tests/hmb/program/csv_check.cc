@@ -6,134 +6,209 @@
 //                                            |a - b| <= REL * max(|a|, |b|) + ABS
 //   csv_check grep FILE TEXT                 some '#' comment line contains TEXT
 //   csv_check sign FILE COL neg|pos          COL of the last row is < 0 (neg) or > 0 (pos)
-// Exit code 0 if the check holds, 1 (with a message) if not, 2 on bad usage.
+// Exit code 0 if the check holds, 1 (common::ExitCode::kFailure, with a message) if not (an
+// unreadable or malformed file included), 2 on a bad command line (cli::Run: unknown command,
+// missing argument, N, REL or ABS not a valid number).
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "apps/cli/cli.h"
+#include "common/csv_writer.h"
+#include "common/error.h"
+#include "common/file_io.h"
 
 namespace {
 
-struct Csv {
-  std::vector<std::string> comments, header;
-  std::vector<std::vector<std::string>> rows;
+using common::ExitCode;
+
+// The check does not hold; the message says why.
+class CheckFailed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string f;
-  while (std::getline(ss, f, ',')) out.push_back(f);
-  return out;
+// An hmb CSV file: '#' comment lines, then a CsvTable (header row, rows of numbers).
+// common::CsvTable takes its first line as the header and has no comment syntax, so the
+// leading '#' (and blank) lines are split off here, kept for `grep`, and the rest is parsed
+// by CsvTable. (hmb/run/outputs.cc writes comments only before the header.)
+struct HmbCsv {
+  std::vector<std::string> comments;
+  common::CsvTable table;
+};
+
+HmbCsv Read(const std::string& path) {
+  std::string text;
+  try {
+    text = common::ReadTextFile(path);
+  } catch (const common::InputError& e) {
+    throw CheckFailed(e.what());  // "cannot read '<path>': ..."
+  }
+  HmbCsv csv;
+  std::size_t begin = 0;  // start of the header line once the loop ends
+  int skipped_lines = 0;
+  while (begin < text.size()) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    const std::string_view line = std::string_view(text).substr(begin, end - begin);
+    const bool blank = line.empty() || line == "\r";
+    if (!blank && line[0] != '#') break;
+    if (!blank) csv.comments.emplace_back(line);
+    ++skipped_lines;
+    begin = end + 1;
+  }
+  try {
+    csv.table = common::CsvTable::ParseString(
+        std::string_view(text).substr(std::min(begin, text.size())), path);
+  } catch (const common::InputError& e) {
+    throw CheckFailed(std::string(e.what()) + " (line 1 is the header, line " +
+                      std::to_string(skipped_lines + 1) + " of the file)");
+  }
+  return csv;
 }
 
-Csv Read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    std::cerr << "csv_check: cannot open " << path << "\n";
-    std::exit(1);
+const std::vector<double>& Column(const HmbCsv& csv, const std::string& name) {
+  try {
+    return csv.table.Column(name);
+  } catch (const common::InputError& e) {
+    throw CheckFailed(e.what());
   }
-  Csv c;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (line[0] == '#') c.comments.push_back(line);
-    else if (c.header.empty()) c.header = Split(line);
-    else c.rows.push_back(Split(line));
-  }
-  for (std::size_t r = 0; r < c.rows.size(); ++r)
-    if (c.rows[r].size() != c.header.size()) {
-      std::cerr << "csv_check: " << path << ": row " << r + 1 << " has " << c.rows[r].size()
-                << " fields, the header " << c.header.size() << "\n";
-      std::exit(1);
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += item + ",";
+  return text;
+}
+
+ExitCode CheckColumns(const std::string& path, const std::vector<std::string>& want) {
+  const HmbCsv csv = Read(path);
+  if (csv.table.column_names() != want)
+    throw CheckFailed(path + ": header is '" + Join(csv.table.column_names()) + "', expected '" +
+                      Join(want) + "'");
+  if (csv.table.num_rows() == 0) throw CheckFailed(path + ": no data rows");
+  std::cout << "ok: " << path << ": " << want.size() << " columns, " << csv.table.num_rows()
+            << " rows\n";
+  return ExitCode::kSuccess;
+}
+
+ExitCode CheckRows(const std::string& path, int rows) {
+  const HmbCsv csv = Read(path);
+  if (csv.table.num_rows() != rows)
+    throw CheckFailed(path + ": " + std::to_string(csv.table.num_rows()) + " rows, expected " +
+                      std::to_string(rows));
+  std::cout << "ok: " << path << ": " << rows << " rows\n";
+  return ExitCode::kSuccess;
+}
+
+ExitCode CheckCompare(const std::string& path_a, const std::string& path_b, double rel, double abs,
+                      const std::vector<std::string>& columns) {
+  const HmbCsv x = Read(path_a), y = Read(path_b);
+  if (x.table.num_rows() != y.table.num_rows() || x.table.num_rows() == 0)
+    throw CheckFailed("row counts differ or are 0: " + std::to_string(x.table.num_rows()) +
+                      " vs " + std::to_string(y.table.num_rows()));
+  double worst = 0.0;
+  for (const std::string& name : columns) {
+    const std::vector<double>& a = Column(x, name);
+    const std::vector<double>& b = Column(y, name);
+    for (std::size_t r = 0; r < a.size(); ++r) {
+      const double u = a[r], v = b[r];
+      const double tol = rel * std::max(std::abs(u), std::abs(v)) + abs;
+      worst = std::max(worst, std::abs(u - v) / tol);
+      if (!(std::abs(u - v) <= tol)) {
+        std::ostringstream os;
+        os.precision(17);
+        os << name << " row " << r + 1 << ": " << u << " vs " << v << " (|diff| " << std::abs(u - v)
+           << " > " << tol << ")";
+        throw CheckFailed(os.str());
+      }
     }
-  return c;
+  }
+  std::cout << "ok: " << path_a << " vs " << path_b << ": max |diff|/tol = " << worst << "\n";
+  return ExitCode::kSuccess;
 }
 
-int Column(const Csv& c, const std::string& path, const std::string& name) {
-  for (std::size_t i = 0; i < c.header.size(); ++i)
-    if (c.header[i] == name) return static_cast<int>(i);
-  std::cerr << "csv_check: " << path << " has no column " << name << "\n";
-  std::exit(1);
+ExitCode CheckGrep(const std::string& path, const std::string& text) {
+  const HmbCsv csv = Read(path);
+  for (const std::string& line : csv.comments)
+    if (line.find(text) != std::string::npos) {
+      std::cout << "ok: " << line << "\n";
+      return ExitCode::kSuccess;
+    }
+  throw CheckFailed(path + ": no comment line contains '" + text + "'");
 }
 
-int Fail(const std::string& m) {
-  std::cerr << "csv_check: " << m << "\n";
-  return 1;
+ExitCode CheckSign(const std::string& path, const std::string& column, const std::string& sign) {
+  const HmbCsv csv = Read(path);
+  const std::vector<double>& values = Column(csv, column);
+  if (values.empty()) throw CheckFailed(path + ": no data rows");
+  const double v = values.back();
+  if (!(sign == "neg" ? v < 0.0 : v > 0.0))
+    throw CheckFailed(path + ": " + column + " = " + std::to_string(v) + ", expected " + sign);
+  std::cout << "ok: " << column << " = " << v << "\n";
+  return ExitCode::kSuccess;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> a(argv + 1, argv + argc);
-  if (a.size() >= 3 && a[0] == "columns") {
-    const Csv c = Read(a[1]);
-    const std::vector<std::string> want(a.begin() + 2, a.end());
-    if (c.header != want) {
-      std::string got;
-      for (const auto& h : c.header) got += h + ",";
-      return Fail(a[1] + ": header is '" + got + "'");
+  CLI::App app{"Checks on the hmb program's CSV output (tests/hmb/program). Exit codes: 0 the check "
+               "holds, 1 it fails (the message says why), 2 bad command line.",
+               "csv_check"};
+  app.require_subcommand(1);
+
+  std::string file, file_b, text, column, sign;
+  std::vector<std::string> columns;
+  int rows = 0;
+  double rel = 0.0, abs = 0.0;
+
+  CLI::App* columns_command =
+      app.add_subcommand("columns", "the header is exactly COL..., >= 1 data row, rows complete");
+  columns_command->add_option("FILE", file, "CSV file")->required();
+  columns_command->add_option("COL", columns, "the expected column names, in order")->required();
+
+  CLI::App* rows_command = app.add_subcommand("rows", "exactly N data rows");
+  rows_command->add_option("FILE", file, "CSV file")->required();
+  rows_command->add_option("N", rows, "number of data rows")
+      ->check(cli::Integer(0, 1000000000))
+      ->required();
+
+  CLI::App* compare_command = app.add_subcommand(
+      "compare", "same number of rows; in every row, for each COL, |a - b| <= REL max(|a|, |b|) + ABS");
+  compare_command->add_option("A", file, "first CSV file")->required();
+  compare_command->add_option("B", file_b, "second CSV file")->required();
+  compare_command->add_option("REL", rel, "relative tolerance")
+      ->check(cli::Number(common::Range::NonNegative()))
+      ->required();
+  compare_command->add_option("ABS", abs, "absolute tolerance")
+      ->check(cli::Number(common::Range::NonNegative()))
+      ->required();
+  compare_command->add_option("COL", columns, "the columns to compare")->required();
+
+  CLI::App* grep_command = app.add_subcommand("grep", "some '#' comment line contains TEXT");
+  grep_command->add_option("FILE", file, "CSV file")->required();
+  grep_command->add_option("TEXT", text, "text to find")->required();
+
+  CLI::App* sign_command =
+      app.add_subcommand("sign", "COL of the last row is < 0 (neg) or > 0 (pos)");
+  sign_command->add_option("FILE", file, "CSV file")->required();
+  sign_command->add_option("COL", column, "column name")->required();
+  cli::AddChoice(*sign_command, "SIGN", sign, "the expected sign", {"neg", "pos"})->required();
+
+  return cli::Run(app, argc, argv, [&] {
+    try {
+      if (columns_command->parsed()) return CheckColumns(file, columns);
+      if (rows_command->parsed()) return CheckRows(file, rows);
+      if (compare_command->parsed()) return CheckCompare(file, file_b, rel, abs, columns);
+      if (grep_command->parsed()) return CheckGrep(file, text);
+      return CheckSign(file, column, sign);
+    } catch (const CheckFailed& e) {
+      std::cerr << "csv_check: " << e.what() << "\n";
+      return ExitCode::kFailure;
     }
-    if (c.rows.empty()) return Fail(a[1] + ": no data rows");
-    std::cout << "ok: " << a[1] << ": " << want.size() << " columns, " << c.rows.size() << " rows\n";
-    return 0;
-  }
-  if (a.size() == 3 && a[0] == "rows") {
-    const Csv c = Read(a[1]);
-    if (c.rows.size() != std::stoul(a[2]))
-      return Fail(a[1] + ": " + std::to_string(c.rows.size()) + " rows, expected " + a[2]);
-    std::cout << "ok: " << a[1] << ": " << c.rows.size() << " rows\n";
-    return 0;
-  }
-  if (a.size() >= 6 && a[0] == "compare") {
-    const Csv x = Read(a[1]), y = Read(a[2]);
-    const double rel = std::stod(a[3]), abs = std::stod(a[4]);
-    if (x.rows.size() != y.rows.size() || x.rows.empty())
-      return Fail("row counts differ or are 0: " + std::to_string(x.rows.size()) + " vs " +
-                  std::to_string(y.rows.size()));
-    double worst = 0.0;
-    for (std::size_t k = 5; k < a.size(); ++k) {
-      const int cx = Column(x, a[1], a[k]), cy = Column(y, a[2], a[k]);
-      for (std::size_t r = 0; r < x.rows.size(); ++r) {
-        const double u = std::stod(x.rows[r][static_cast<std::size_t>(cx)]);
-        const double v = std::stod(y.rows[r][static_cast<std::size_t>(cy)]);
-        const double tol = rel * std::max(std::abs(u), std::abs(v)) + abs;
-        worst = std::max(worst, std::abs(u - v) / tol);
-        if (!(std::abs(u - v) <= tol)) {
-          std::ostringstream os;
-          os.precision(17);
-          os << a[k] << " row " << r + 1 << ": " << u << " vs " << v << " (|diff| "
-             << std::abs(u - v) << " > " << tol << ")";
-          return Fail(os.str());
-        }
-      }
-    }
-    std::cout << "ok: " << a[1] << " vs " << a[2] << ": max |diff|/tol = " << worst << "\n";
-    return 0;
-  }
-  if (a.size() == 3 && a[0] == "grep") {
-    const Csv c = Read(a[1]);
-    for (const auto& l : c.comments)
-      if (l.find(a[2]) != std::string::npos) {
-        std::cout << "ok: " << l << "\n";
-        return 0;
-      }
-    return Fail(a[1] + ": no comment line contains '" + a[2] + "'");
-  }
-  if (a.size() == 4 && a[0] == "sign") {
-    const Csv c = Read(a[1]);
-    if (c.rows.empty()) return Fail(a[1] + ": no data rows");
-    const double v = std::stod(c.rows.back()[static_cast<std::size_t>(Column(c, a[1], a[2]))]);
-    if (!(a[3] == "neg" ? v < 0.0 : v > 0.0))
-      return Fail(a[1] + ": " + a[2] + " = " + std::to_string(v) + ", expected " + a[3]);
-    std::cout << "ok: " << a[2] << " = " << v << "\n";
-    return 0;
-  }
-  std::cerr << "usage: csv_check columns FILE COL... | rows FILE N | compare A B REL ABS COL... | "
-               "grep FILE TEXT | sign FILE COL neg|pos\n";
-  return 2;
+  });
 }
