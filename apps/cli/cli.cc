@@ -19,7 +19,9 @@ CLI::Validator Number(const common::Range& range) {
           return "'" + common::Abbreviate(text) + "': expected " + range.Describe();
         return {};
       },
-      range.is_unbounded() ? "NUMBER" : "NUMBER in " + range.ToString());
+      // No description: the option's type name carries the range (CheckNumber), so that
+      // --help shows "NUMBER in (0, 600]" rather than CLI11's "FLOAT:NUMBER in (0, 600]".
+      "");
 }
 
 CLI::Validator Integer(long long min, long long max) {
@@ -31,17 +33,27 @@ CLI::Validator Integer(long long min, long long max) {
                  std::to_string(min) + ", " + std::to_string(max) + "]";
         return {};
       },
-      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+      "");
+}
+
+CLI::Option* CheckNumber(CLI::Option* option, const common::Range& range) {
+  return option->check(Number(range))
+      ->type_name(range.is_unbounded() ? "NUMBER" : "NUMBER in " + range.ToString());
+}
+
+CLI::Option* CheckInteger(CLI::Option* option, long long min, long long max) {
+  return option->check(Integer(min, max))
+      ->type_name("INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
 }
 
 CLI::Option* AddNumber(CLI::App& app, const std::string& name, double& target,
                        const std::string& description, const common::Range& range) {
-  return app.add_option(name, target, description)->check(Number(range))->capture_default_str();
+  return CheckNumber(app.add_option(name, target, description), range)->capture_default_str();
 }
 
 CLI::Option* AddInteger(CLI::App& app, const std::string& name, int& target,
                         const std::string& description, int min, int max) {
-  return app.add_option(name, target, description)->check(Integer(min, max))->capture_default_str();
+  return CheckInteger(app.add_option(name, target, description), min, max)->capture_default_str();
 }
 
 CLI::Option* AddChoice(CLI::App& app, const std::string& name, std::string& target,
@@ -57,7 +69,8 @@ CLI::Option* AddChoice(CLI::App& app, const std::string& name, std::string& targ
             return "'" + common::Abbreviate(text) + "': expected one of " + list +
                    common::DidYouMean(text, choices);
           },
-          list))
+          ""))
+      ->type_name(list)
       ->capture_default_str();
 }
 
@@ -119,6 +132,7 @@ CLI::Option* AddAzimuthStep(CLI::App& app, hfm::sim::AzimuthStep& target) {
       },
       "main-rotor azimuth per time step [deg] (seed Table 2): " +
           hfm::sim::AzimuthStep::Describe());
+  option->type_name("DEG");
   option->default_str(common::FormatDouble(target.deg()));
   return option;
 }

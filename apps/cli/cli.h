@@ -26,6 +26,10 @@ namespace cli {
 CLI::Validator Number(const common::Range& range = common::Range::Any());
 /// A validator for a decimal integer in [min, max].
 CLI::Validator Integer(long long min, long long max);
+/// option->check(Number(range)) with the range as its --help type ("NUMBER in (0, 50]").
+CLI::Option* CheckNumber(CLI::Option* option, const common::Range& range = common::Range::Any());
+/// option->check(Integer(min, max)) with the range as its --help type ("INT in [0, 10]").
+CLI::Option* CheckInteger(CLI::Option* option, long long min, long long max);
 
 /// Adds a double option checked by Number(range); the default (if the option is not given)
 /// is the value `target` holds and is shown in --help.

@@ -296,8 +296,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out_dir, "output folder (trajectory CSV, checkpoints)")
       ->required()
       ->type_name("DIR");
-  app.add_option("--steps", o.steps, "steps of the manoeuvre")
-      ->check(cli::Integer(0, 1000000000000LL))
+  cli::CheckInteger(app.add_option("--steps", o.steps, "steps of the manoeuvre"), 0,
+                    1000000000000LL)
       ->capture_default_str();
   cli::AddNumber(app, "--speed-m-per-s", o.speed_m_per_s, "initial true airspeed [m/s]",
                  common::Range::Closed(0.0, 100.0));

@@ -13,7 +13,7 @@ add_test(NAME "apps: hfm --help lists the commands and the exit codes" COMMAND h
 set_tests_properties("apps: hfm --help lists the commands and the exit codes" PROPERTIES
   PASS_REGULAR_EXPRESSION "trim.*sweep.*fly.*linearize.*lqr.*Exit codes:.*2 bad input.*3 not converged")
 foreach(pair
-    "trim|--aircraft FILE REQUIRED.*--integrator TEXT:rk4.heun2.ab2=rk4.*--speed-m-per-s FLOAT:NUMBER in .0, 90.=0.*--climb-rate-m-per-s.*Exit codes"
+    "trim|--aircraft FILE REQUIRED.*--integrator rk4.heun2.ab2=rk4.*--speed-m-per-s NUMBER in .0, 90.=0.*--climb-rate-m-per-s.*Exit codes"
     "sweep|--aircraft FILE REQUIRED.*--from-m-per-s.*--to-m-per-s.*--step-m-per-s.*--out FILE REQUIRED"
     "fly|--azimuth-step-deg.*--speed-m-per-s.*--duration-s.*--out PREFIX REQUIRED.*--trajectory.*--schedule-speeds-m-per-s.*=10"
     "linearize|--aircraft FILE REQUIRED.*--speed-m-per-s.*--out FILE REQUIRED"
@@ -87,7 +87,7 @@ set_tests_properties("apps: hfm fly --trajectory descent completes within 8 s" P
 # hfm_bench: the same command-line rules (apps/cli).
 add_test(NAME "apps: hfm_bench --help documents the options" COMMAND hfm_bench --help)
 set_tests_properties("apps: hfm_bench --help documents the options" PROPERTIES
-  PASS_REGULAR_EXPRESSION "--duration-s FLOAT:NUMBER in .0, 600.=2.*--print-derivatives INT.*Exit codes")
+  PASS_REGULAR_EXPRESSION "--duration-s NUMBER in .0, 600.=2.*--print-derivatives INT.*Exit codes")
 add_test(NAME "apps: hfm_bench refuses a number with trailing characters"
   COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:hfm_bench> "-DARGS=--duration-s|1abc"
   -DEXPECT_CODE=2 "-DEXPECT_TEXT=--duration-s|'1abc'|expected a number in (0, 600]"

@@ -173,19 +173,18 @@ int main(int argc, char** argv) {
 
   CLI::App* rows_command = app.add_subcommand("rows", "exactly N data rows");
   rows_command->add_option("FILE", file, "CSV file")->required();
-  rows_command->add_option("N", rows, "number of data rows")
-      ->check(cli::Integer(0, 1000000000))
+  cli::CheckInteger(rows_command->add_option("N", rows, "number of data rows"), 0, 1000000000)
       ->required();
 
   CLI::App* compare_command = app.add_subcommand(
       "compare", "same number of rows; in every row, for each COL, |a - b| <= REL max(|a|, |b|) + ABS");
   compare_command->add_option("A", file, "first CSV file")->required();
   compare_command->add_option("B", file_b, "second CSV file")->required();
-  compare_command->add_option("REL", rel, "relative tolerance")
-      ->check(cli::Number(common::Range::NonNegative()))
+  cli::CheckNumber(compare_command->add_option("REL", rel, "relative tolerance"),
+                   common::Range::NonNegative())
       ->required();
-  compare_command->add_option("ABS", abs, "absolute tolerance")
-      ->check(cli::Number(common::Range::NonNegative()))
+  cli::CheckNumber(compare_command->add_option("ABS", abs, "absolute tolerance"),
+                   common::Range::NonNegative())
       ->required();
   compare_command->add_option("COL", columns, "the columns to compare")->required();
 
