@@ -22,9 +22,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,6 +37,7 @@
 #include "hfm/core/frames.h"
 #include "hfm/sim/residual_cancellation.h"
 #include "hfm/sim/simulation.h"
+#include "hfm/sim/simulation_state_file.h"
 #include "hfm/trim/trimmer.h"
 #include "hfm/vehicle/helicopter.h"
 
@@ -130,42 +129,10 @@ class ServerProcess {
   std::atomic<bool> stop_forwarding_{false};
 };
 
-std::string Hex(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%a", v);
-  return b;
+/// The client half of checkpoint `tag` (the server writes its own half in its checkpoint dir).
+std::string CheckpointPath(const Options& o, const std::string& tag) {
+  return o.out_dir + "/" + tag + ".client.toml";
 }
-
-/// The client half of a checkpoint: the SimulationState (x, integrator memory, next step).
-void WriteCheckpoint(const std::string& path, const hfm::sim::SimulationState& c) {
-  std::ostringstream f;
-  f << "coupled_run checkpoint\nnext_step " << c.step << "\nx " << c.x.size();
-  for (int i = 0; i < c.x.size(); ++i) f << " " << Hex(c.x[i]);
-  f << "\nhas_previous " << (c.memory.has_previous ? 1 : 0) << "\nprevious_xDt " << c.memory.previous_xDt.size();
-  for (int i = 0; i < c.memory.previous_xDt.size(); ++i) f << " " << Hex(c.memory.previous_xDt[i]);
-  f << "\n";
-  common::WriteFileAtomically(path, f.str());
-}
-
-hfm::sim::SimulationState ReadCheckpoint(const std::string& path, double dt) {
-  std::ifstream f(path);
-  if (!f) throw common::InputError("coupled_run: no checkpoint '" + path + "'; use the --out/--checkpoint-tag of the first run");
-  hfm::sim::SimulationState c;
-  std::string header, key, v;
-  std::getline(f, header);
-  int n = 0, has = 0;
-  f >> key >> c.step >> key >> n;
-  c.x.resize(n);
-  for (int i = 0; i < n; ++i) { f >> v; c.x[i] = std::strtod(v.c_str(), nullptr); }
-  f >> key >> has >> key >> n;
-  c.memory.has_previous = has != 0;
-  c.memory.previous_xDt.resize(n);
-  for (int i = 0; i < n; ++i) { f >> v; c.memory.previous_xDt[i] = std::strtod(v.c_str(), nullptr); }
-  if (!f) throw common::InputError("coupled_run: checkpoint '" + path + "' is truncated or malformed");
-  c.t = c.step * dt;
-  return c;
-}
-
 
 common::ExitCode Run(const Options& o) {
   const auto heli = hfm::vehicle::Helicopter::FromFile(o.aircraft);
@@ -189,7 +156,8 @@ common::ExitCode Run(const Options& o) {
   const hfm::sim::CollectivePullup pullup;
 
   const std::string& restart = o.restart_from;
-  if (!restart.empty()) state = ReadCheckpoint(o.out_dir + "/" + restart + ".client", dt);
+  if (!restart.empty())
+    state = hfm::sim::ReadSimulationStateFile(CheckpointPath(o, restart), heli.num_states(), dt);
   if (o.hold_revolutions > 0 && (!restart.empty() || !o.checkpoint_tag.empty()))
     throw common::InputError("coupled_run: --hold-revolutions applies to a fresh start without "
                              "checkpoints (the cancelled residual is not part of a checkpoint); "
@@ -266,7 +234,7 @@ common::ExitCode Run(const Options& o) {
   std::fclose(csv);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.checkpoint_tag.empty()) {
-    WriteCheckpoint(o.out_dir + "/" + o.checkpoint_tag + ".client", state);
+    hfm::sim::WriteSimulationStateFile(state, CheckpointPath(o, o.checkpoint_tag));
     if (remote) remote->session().Checkpoint(end - 1, end * dt, o.checkpoint_tag);
   }
   if (remote) {

@@ -101,7 +101,7 @@ TEST_CASE("restart from a checkpoint continues exactly as the uninterrupted run"
   REQUIRE(RunToEnd(with({"--out", full, "--steps", "120"})) == 0);
   REQUIRE(RunToEnd(with({"--out", split, "--steps", "70", "--checkpoint-tag", "ckpt70"})) == 0);
   // Both sides wrote their checkpoint at the same step.
-  CHECK(std::ifstream(split + "/ckpt70.client"));
+  CHECK(std::ifstream(split + "/ckpt70.client.toml"));
   CHECK(std::ifstream(split + "/ckpt70.server"));
   REQUIRE(RunToEnd(with({"--out", split, "--steps", "50", "--restart-from", "ckpt70"})) == 0);
   const auto a = ReadCsv(full + "/trajectory.csv");
