@@ -3,7 +3,7 @@
 #    fixture every example test needs).
 #  MODE=example: checks that the files EXPECT_FILES (paths under the prefix) are installed,
 #    configures examples/find_package_<PACKAGE> (EXAMPLE_DIR) against the prefix with every
-#    installed header of the package compiled on its own (SKDI_CHECK_INSTALLED_HEADERS), checks
+#    installed header of the package compiled on its own (SKDI_HEADER_CHECK_MODULE), checks
 #    that the project's packages came from the prefix, builds it and runs RUN_COMMAND (in
 #    which @EXAMPLE@ stands for the built EXAMPLE_TARGET); its output must match
 #    EXPECT_OUTPUT (a regex). List arguments (EXPECT_FILES, RUN_COMMAND) are '|'-separated.
@@ -71,7 +71,7 @@ endif()
 run_step("configure example" ${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${example_build}
   -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${eigen_arg} ${launcher_arg}
-  -DSKDI_CHECK_INSTALLED_HEADERS=ON)
+  -DSKDI_HEADER_CHECK_MODULE=${CMAKE_CURRENT_LIST_DIR}/check_installed_headers.cmake)
 # The project's packages (the one asked for and those it finds) must come from the fresh
 # prefix, not from a copy installed elsewhere.
 file(STRINGS ${example_build}/CMakeCache.txt package_dirs
