@@ -2,9 +2,11 @@
 // followed by one row of numbers per sample.
 //
 // CsvWriter writes each row with a single write() system call straight to the file (no
-// user-space buffer), so a run killed at any point leaves a readable file holding every row
-// written so far and never half a row. Numbers are written in the shortest form that reads
-// back as exactly the same double.
+// user-space buffer), so a run that stops at any point leaves a file holding every row written
+// so far. A process killed by a signal (SIGKILL) during a write() may leave its last line cut:
+// the kernel can stop copying a write at a page boundary; every line before it is complete,
+// and CsvTable refuses the cut line by file and line. Numbers are written in the shortest form
+// that reads back as exactly the same double.
 //
 // CsvTable reads such files back (tests, plotting), column by name.
 #pragma once
