@@ -93,7 +93,7 @@ TEST_CASE("csv: a writer killed mid-run leaves only complete rows", "[csv]") {
   REQUIRE(!text.empty());
   // A SIGKILL can stop the kernel's copy of a write() at a page boundary (Linux checks for a
   // fatal signal between pages), so the last line may be cut; every line before it is a
-  // complete row. (Seen once in about 20 CI runs under load.)
+  // complete row. (Seen in a clean-clone CI run on the loaded 2-core machine.)
   const std::size_t end_of_complete = text.rfind('\n') + 1;
   const std::string tail = text.substr(end_of_complete);
   CHECK(std::count(tail.begin(), tail.end(), ',') < 5);  // less than one row
